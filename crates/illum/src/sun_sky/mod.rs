@@ -4,3 +4,4 @@
 pub mod sky;
 pub mod spa;
 pub mod sun;
+pub mod time;

@@ -30,6 +30,10 @@ enum Command {
     Spectrum(cmd::spectrum::SpectrumArgs),
     /// Luminaires: IES LM-63 and EULUMDAT files (info, intensity, validate, convert, plot, make).
     Luminaire(cmd::luminaire::LuminaireArgs),
+    /// The sun: position (NREL SPA) and its figures as a source.
+    Sun(cmd::sun::SunArgs),
+    /// Skies: fisheye luminance pictures and horizontal illuminance.
+    Sky(cmd::sky::SkyArgs),
 }
 
 fn main() -> ExitCode {
@@ -48,6 +52,8 @@ fn main() -> ExitCode {
         Command::Units(a) => cmd::units::run(a),
         Command::Spectrum(a) => cmd::spectrum::run(a),
         Command::Luminaire(a) => cmd::luminaire::run(a),
+        Command::Sun(a) => cmd::sun::run(a),
+        Command::Sky(a) => cmd::sky::run(a),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,

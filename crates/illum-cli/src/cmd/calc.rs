@@ -53,6 +53,18 @@ struct GridJson<'a> {
     mean: f64,
     u0: f64,
     ud: f64,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    daylight_factor: Option<DaylightJson>,
+}
+
+/// A daylight-factor grid's figures: 100 × value / reference.
+#[derive(Serialize, Clone, Copy)]
+struct DaylightJson {
+    /// The sky's unobstructed horizontal illuminance (the scene's unit).
+    reference: f64,
+    min_percent: f64,
+    mean_percent: f64,
+    max_percent: f64,
 }
 
 #[derive(Serialize)]
@@ -329,6 +341,20 @@ pub fn run(a: &CalcArgs) -> CliResult {
         })
         .collect();
     let q = scene.quantity;
+    let reference = scene.daylight_reference();
+    let daylight: Vec<Option<DaylightJson>> = results
+        .iter()
+        .zip(&scene.daylight_factor)
+        .map(|(r, &df)| match (df, reference) {
+            (true, Some(e)) if e > 0.0 => Some(DaylightJson {
+                reference: e,
+                min_percent: 100.0 * r.stats.min / e,
+                mean_percent: 100.0 * r.stats.mean / e,
+                max_percent: 100.0 * r.stats.max / e,
+            }),
+            _ => None,
+        })
+        .collect();
     let surfaces_json: Vec<SurfaceJson> = solution
         .as_ref()
         .map(|sol| {
@@ -353,7 +379,8 @@ pub fn run(a: &CalcArgs) -> CliResult {
             .grids
             .iter()
             .zip(&results)
-            .map(|(g, r)| GridJson {
+            .zip(&daylight)
+            .map(|((g, r), df)| GridJson {
                 name: &g.name,
                 points: [g.n1, g.n2],
                 values: &r.values,
@@ -364,6 +391,7 @@ pub fn run(a: &CalcArgs) -> CliResult {
                 mean: r.stats.mean,
                 u0: r.stats.u0,
                 ud: r.stats.ud,
+                daylight_factor: *df,
             })
             .collect(),
         points: scene
@@ -447,7 +475,7 @@ fn summary(
             "{:<32} {:>11} {:>10} {:>10} {:>10} {:>6} {:>6}\n",
             "grid", "points", "Eavg", "Emin", "Emax", "U0", "Ud"
         ));
-        for (g, r) in scene.grids.iter().zip(results) {
+        for (k, (g, r)) in scene.grids.iter().zip(results).enumerate() {
             let s = &r.stats;
             t.push_str(&format!(
                 "{:<32} {:>11} {:>10.1} {:>10.1} {:>10.1} {:>6.2} {:>6.2}\n",
@@ -459,6 +487,18 @@ fn summary(
                 s.u0,
                 s.ud
             ));
+            if let Some(df) = doc.grids[k].daylight_factor {
+                t.push_str(&format!(
+                    "{:<32} {:>11} daylight factor DFavg {:.2} %, DFmin {:.2} %, DFmax {:.2} % (of {:.0} {} unobstructed)\n",
+                    "",
+                    "",
+                    df.mean_percent,
+                    df.min_percent,
+                    df.max_percent,
+                    df.reference,
+                    q.unit()
+                ));
+            }
             if let (Some(d), Some(i)) = (&r.direct, &r.indirect) {
                 let m = |v: &[f64]| v.iter().sum::<f64>() / v.len().max(1) as f64;
                 t.push_str(&format!(

@@ -3,5 +3,7 @@
 pub mod calc;
 pub mod convert;
 pub mod luminaire;
+pub mod sky;
 pub mod spectrum;
+pub mod sun;
 pub mod units;

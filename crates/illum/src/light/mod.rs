@@ -37,8 +37,10 @@ pub mod lambert;
 mod luminaire;
 mod point;
 mod polygon;
+mod sky;
 mod sphere;
 mod spot;
+mod sun;
 mod tube;
 pub mod uberlight;
 
@@ -48,8 +50,10 @@ pub use disk::DiskLight;
 pub use luminaire::LuminaireLight;
 pub use point::PointLight;
 pub use polygon::PolygonLight;
+pub use sky::SkyLight;
 pub use sphere::SphereLight;
 pub use spot::SpotLight;
+pub use sun::SunLight;
 pub use tube::TubeLight;
 pub use uberlight::UberLight;
 

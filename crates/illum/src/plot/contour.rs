@@ -326,6 +326,25 @@ pub(crate) fn colour_legend(
     top_value: f64,
     unit: &str,
 ) {
+    let st = if ticks.len() > 1 {
+        ticks[1] - ticks[0]
+    } else {
+        top_value
+    };
+    let labelled: Vec<(f64, String)> = ticks.iter().map(|&t| (t, label(t, st))).collect();
+    colour_legend_labelled(svg, lx, top, h, &labelled, top_value, unit);
+}
+
+/// A vertical colour bar from 0 to `top_value` with ticks at the given values and labels.
+pub(crate) fn colour_legend_labelled(
+    svg: &mut Svg,
+    lx: f64,
+    top: f64,
+    h: f64,
+    ticks: &[(f64, String)],
+    top_value: f64,
+    unit: &str,
+) {
     let lw = 18.0;
     let steps = 64;
     for k in 0..steps {
@@ -342,22 +361,10 @@ pub(crate) fn colour_legend(
         );
     }
     svg.rect(lx, top, lw, h, "none", Some("#333"), 1.0);
-    let st = if ticks.len() > 1 {
-        ticks[1] - ticks[0]
-    } else {
-        top_value
-    };
-    for &t in ticks {
+    for (t, text) in ticks {
         let yy = top + h * (1.0 - t / top_value);
         svg.line(lx + lw, yy, lx + lw + 4.0, yy, "#333", 1.0);
-        svg.text(
-            lx + lw + 7.0,
-            yy + 4.0,
-            &label(t, st),
-            11.0,
-            Anchor::Start,
-            "#333",
-        );
+        svg.text(lx + lw + 7.0, yy + 4.0, text, 11.0, Anchor::Start, "#333");
     }
     svg.text(lx, top - 10.0, unit, 12.0, Anchor::Start, "#222");
 }

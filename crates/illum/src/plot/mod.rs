@@ -3,12 +3,14 @@
 //! on every machine).
 //!
 //! - [`chart`]: line charts (spectra, I(γ), E along a line) with axes, ticks, grid, legend.
+//! - [`fisheye`]: fisheye false-colour pictures of sky luminance.
 //! - [`svg`]: the SVG writer itself.
 //! - [`ticks`]: "nice" axis ticks.
 
 pub mod chart;
 pub mod colormap;
 pub mod contour;
+pub mod fisheye;
 pub mod polar;
 pub mod svg;
 pub mod ticks;

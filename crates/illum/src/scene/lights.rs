@@ -1,6 +1,7 @@
 //! `[[light]]` tables: one builder per type, emission keys and the photometric/radiometric
 //! family.
 
+use super::daylight;
 use super::value::Table;
 use super::{Quantity, SceneError, SceneLight};
 use crate::distribution::Cone;
@@ -8,7 +9,7 @@ use crate::geometry::Polygon;
 use crate::light::uberlight::{Blocker, Superellipse, Texture, UberParams};
 use crate::light::{
     AreaEmission, ConeLight, DirectionalLight, DiskLight, LightOrigin, LuminaireLight, PointLight,
-    PolygonLight, SphereLight, SpotLight, TubeLight, UberLight,
+    PolygonLight, SkyLight, SphereLight, SpotLight, TubeLight, UberLight,
 };
 use crate::photometry::Luminaire;
 use glam::DVec3;
@@ -24,15 +25,19 @@ pub(super) struct Parsed {
 }
 
 /// The emission keys: (photometric, radiometric, what it is).
-const EMISSION: [(&str, &str, &str); 4] = [
+const EMISSION: [(&str, &str, &str); 5] = [
     ("flux_lm", "power_w", "flux"),
     ("intensity_cd", "intensity_w_sr", "intensity"),
     ("luminance_cd_m2", "radiance_w_m2_sr", "luminance"),
     ("illuminance_lx", "irradiance_w_m2", "illuminance"),
+    (
+        "zenith_luminance_cd_m2",
+        "zenith_radiance_w_m2_sr",
+        "zenith luminance",
+    ),
 ];
 
-const TYPES: &str =
-    "point, spot, cone, luminaire, uberlight, directional, disk, sphere, rectangle, polygon, tube";
+const TYPES: &str = "point, spot, cone, luminaire, uberlight, directional, disk, sphere, rectangle, polygon, tube, sun, sky";
 
 /// Builds an area light once its emission is known.
 type MakeArea = Box<dyn Fn(AreaEmission) -> Arc<dyn crate::light::Light>>;
@@ -42,7 +47,8 @@ fn accepted(kind: &str) -> &'static [usize] {
     match kind {
         "point" | "spot" | "cone" => &[0, 1],
         "uberlight" => &[1],
-        "directional" => &[3],
+        "directional" | "sun" => &[3],
+        "sky" => &[3, 4],
         "disk" | "sphere" | "rectangle" | "polygon" | "tube" => &[0, 2],
         _ => &[],
     }
@@ -87,6 +93,34 @@ fn type_keys(kind: &str) -> &'static [&'static str] {
         "sphere" => &["center", "radius"],
         "rectangle" => &["corner", "edge1", "edge2", "two_sided"],
         "polygon" => &["vertices", "two_sided"],
+        "sun" => &[
+            "azimuth_deg",
+            "elevation_deg",
+            "time",
+            "latitude_deg",
+            "longitude_deg",
+            "site_elevation_m",
+            "pressure_mbar",
+            "temperature_c",
+            "delta_t_s",
+            "half_angle_deg",
+            "solar_constant_w_m2",
+        ],
+        "sky" => &[
+            "model",
+            "azimuth_deg",
+            "elevation_deg",
+            "time",
+            "latitude_deg",
+            "longitude_deg",
+            "site_elevation_m",
+            "pressure_mbar",
+            "temperature_c",
+            "delta_t_s",
+            "direct_normal_w_m2",
+            "diffuse_horizontal_w_m2",
+            "solar_constant_w_m2",
+        ],
         _ => &["start", "end", "radius"],
     }
 }
@@ -342,6 +376,32 @@ pub(super) fn parse_lights(
                     direction,
                     normal_illuminance: v,
                 })
+            }
+            "sun" => {
+                let pos = daylight::sun_position(&tb)?.ok_or_else(|| {
+                    tb.err("", "give the sun's direction: azimuth_deg and elevation_deg, or time, latitude_deg and longitude_deg")
+                })?;
+                let en = match &e {
+                    Some(_) => need_emission(&e)?.1,
+                    None => daylight::bird_dni(&tb, &pos)? * factor_to_scene(false)?,
+                };
+                Arc::new(daylight::sun_light(&tb, &pos, en, &name, warnings)?)
+            }
+            "sky" => {
+                let (sky, dhi) = daylight::sky_model(&tb, &name, warnings)?;
+                let sky = match (&e, dhi) {
+                    (Some(_), _) => {
+                        let (what, v) = need_emission(&e)?;
+                        if what == 3 {
+                            sky.with_horizontal_illuminance(v)
+                        } else {
+                            sky.with_zenith_luminance(v)
+                        }
+                    }
+                    (None, Some(d)) => sky.with_horizontal_illuminance(d * factor_to_scene(false)?),
+                    (None, None) => need_emission(&e).map(|_| sky)?,
+                };
+                Arc::new(SkyLight::new(sky))
             }
             "disk" | "rectangle" | "polygon" => {
                 let two_sided = tb.bool_opt("two_sided")?.unwrap_or(false);

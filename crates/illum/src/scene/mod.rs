@@ -2,6 +2,7 @@
 //! documented in docs/scene.md; every problem is a [`SceneError`] naming the file, line,
 //! table and key.
 
+mod daylight;
 mod geometry;
 mod lights;
 mod value;
@@ -99,6 +100,9 @@ pub struct Scene {
     pub calc: CalcOptions,
     /// Each grid's requirement (same order as `grids`).
     pub requirements: Vec<Requirement>,
+    /// Whether each grid (same order) is reported as a daylight factor (`daylight_factor =
+    /// true`): such a scene's lights are all sky lights.
+    pub daylight_factor: Vec<bool>,
     /// Notes (conversions made, unusual settings).
     pub warnings: Vec<String>,
 }
@@ -167,6 +171,18 @@ impl Scene {
             .iter()
             .any(|s| s.reflectance.is_some_and(|r| r[0] > 0.0 || r[1] > 0.0));
         self.calc.shadows && self.calc.interreflection.unwrap_or(any) && any
+    }
+
+    /// The reference of daylight factors: the unobstructed horizontal illuminance of the
+    /// scene's sky lights (lx or W/m²); `None` without sky lights.
+    pub fn daylight_reference(&self) -> Option<f64> {
+        let skies: Vec<f64> = self
+            .lights
+            .iter()
+            .filter(|l| l.light.kind() == "sky")
+            .map(|l| l.light.illuminance(DVec3::ZERO, DVec3::Z))
+            .collect();
+        (!skies.is_empty()).then(|| skies.iter().sum())
     }
 
     /// The occluders (a BVH over every surface's triangles), or `None` when the scene has no
@@ -299,8 +315,20 @@ pub fn parse(text: &str, path: &Path, base_dir: &Path) -> Result<Scene, SceneErr
     let parsed = lights::parse_lights(&light_tables, text, path, base_dir, scale, &mut warnings)?;
     let mut grids = Vec::new();
     let mut requirements = Vec::new();
+    let mut daylight_factor = Vec::new();
     for (i, (t, off)) in grid_tables.iter().enumerate() {
         let tb = Table::new(t, format!("[[grid]] #{}", i + 1), *off, text, path);
+        let df = tb.bool_opt("daylight_factor")?.unwrap_or(false);
+        if df {
+            let line = tb.line_of_key("daylight_factor");
+            if !parsed.lights.iter().any(|l| l.light.kind() == "sky") {
+                return Err(tb.err_at(line, "daylight_factor", "the scene has no sky light: a daylight factor is the ratio to an unobstructed sky's horizontal illuminance (add a [[light]] of type \"sky\", model \"cie:overcast\")"));
+            }
+            if let Some(l) = parsed.lights.iter().find(|l| l.light.kind() != "sky") {
+                return Err(tb.err_at(line, "daylight_factor", format!("a daylight factor counts the sky's light only, but '{}' is a {} light: compute it in a scene whose lights are sky lights", l.name, l.light.kind())));
+            }
+        }
+        daylight_factor.push(df);
         let mut req = Requirement::default();
         for (key, slot) in [
             ("required_em_lx", &mut req.em),
@@ -361,6 +389,7 @@ pub fn parse(text: &str, path: &Path, base_dir: &Path) -> Result<Scene, SceneErr
         surfaces,
         calc,
         requirements,
+        daylight_factor,
         warnings,
     })
 }
@@ -487,7 +516,7 @@ fn parse_grid(tb: &Table, i: usize, scale: f64) -> Result<CalcGrid, SceneError> 
         ));
     }
     tb.check_unknown(
-        " (expected name, corner, edge1, edge2, points or spacing, required_em_lx, required_u0)",
+        " (expected name, corner, edge1, edge2, points or spacing, required_em_lx, required_u0, daylight_factor)",
     )?;
     Ok(CalcGrid {
         name,

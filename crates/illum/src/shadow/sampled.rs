@@ -88,8 +88,11 @@ pub(super) fn illuminance(
                 ];
                 samples.push(match light.sample(p, n, u) {
                     Some(s) if s.illuminance > 0.0 && s.illuminance.is_finite() => {
-                        let target = p + s.wi * s.distance;
-                        let v = !occ.blocked(p, n, target);
+                        let v = if s.distance.is_finite() {
+                            !occ.blocked(p, n, p + s.wi * s.distance)
+                        } else {
+                            !occ.blocked_towards(p, n, s.wi)
+                        };
                         (s.illuminance, if v { s.illuminance } else { 0.0 })
                     }
                     _ => (0.0, 0.0),

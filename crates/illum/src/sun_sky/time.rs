@@ -11,11 +11,12 @@ pub fn parse_time(s: &str) -> Result<f64, String> {
     match DateTime::parse_from_rfc3339(t) {
         Ok(d) => Ok(d.timestamp() as f64 + d.timestamp_subsec_nanos() as f64 * 1e-9),
         Err(e) => {
-            let has_zone = t.ends_with('Z')
-                || t.ends_with('z')
-                || t.rfind(['+', '-']).is_some_and(|i| i > 10);
+            let has_zone =
+                t.ends_with('Z') || t.ends_with('z') || t.rfind(['+', '-']).is_some_and(|i| i > 10);
             if has_zone {
-                Err(format!("'{s}' is not an ISO 8601 date-time ({e}); e.g. 2026-06-21T12:00:00+02:00"))
+                Err(format!(
+                    "'{s}' is not an ISO 8601 date-time ({e}); e.g. 2026-06-21T12:00:00+02:00"
+                ))
             } else {
                 Err(format!(
                     "'{s}' has no time zone: give an offset or Z, e.g. 2026-06-21T12:00:00+02:00 or 2026-06-21T10:00:00Z"
@@ -66,10 +67,17 @@ mod tests {
 
     #[test]
     fn times() {
-        assert_eq!(parse_time("2003-10-17T12:30:30-07:00").unwrap(), 1_066_419_030.0);
+        assert_eq!(
+            parse_time("2003-10-17T12:30:30-07:00").unwrap(),
+            1_066_419_030.0
+        );
         assert_eq!(parse_time("2003-10-17T19:30:30Z").unwrap(), 1_066_419_030.0);
-        assert!(parse_time("2003-10-17T12:30:30").unwrap_err().contains("no time zone"));
-        assert!(parse_time("2003-13-17T12:30:30Z").unwrap_err().contains("not an ISO"));
+        assert!(parse_time("2003-10-17T12:30:30")
+            .unwrap_err()
+            .contains("no time zone"));
+        assert!(parse_time("2003-13-17T12:30:30Z")
+            .unwrap_err()
+            .contains("not an ISO"));
         assert_eq!(format_time(1_066_419_030.4), "2003-10-17T19:30:30Z");
         assert_eq!(parse_duration("1h").unwrap(), 3600.0);
         assert_eq!(parse_duration("30min").unwrap(), 1800.0);

@@ -1,0 +1,150 @@
+//! The sun as a distant disk of uniform radiance: a cone of half-angle α about the direction
+//! towards the sun, its radiance L = E_n / (π sin²α) set by the illuminance E_n on a surface
+//! facing it. Seen from any receiver the cone is the same, so the unoccluded illuminance is
+//! that of a sphere source spanning the cone: E_n cos θ exactly while the whole disk is above
+//! the receiver's horizon (θ ≤ 90° − α), the clipped-disk contour integral while it sets.
+//! Its shadows are soft: the shadow engine samples the disk (uniformly in solid angle), so a
+//! penumbra of an edge at distance d is 2 d tan α wide (≈ 9.3 mm per metre).
+
+use super::lambert::disk_projected_solid_angle;
+use super::{Light, LightOrigin, LightSample};
+use crate::geometry::Frame;
+use glam::DVec3;
+use std::f64::consts::PI;
+
+/// The sun (or any distant disk source).
+#[derive(Clone, Debug, PartialEq)]
+pub struct SunLight {
+    to_sun: DVec3,
+    half_angle_rad: f64,
+    normal_illuminance: f64,
+    frame: Frame,
+}
+
+impl SunLight {
+    /// A sun in the direction `to_sun` (from the scene towards the sun; normalised here) of
+    /// angular radius `half_angle_deg` (0.2665° at 1 AU; 0 makes a directional light) giving
+    /// `normal_illuminance` lx (or W/m²) on a surface facing it.
+    pub fn new(to_sun: DVec3, half_angle_deg: f64, normal_illuminance: f64) -> SunLight {
+        let to_sun = to_sun.normalize();
+        SunLight {
+            to_sun,
+            half_angle_rad: half_angle_deg.clamp(0.0, 89.0).to_radians(),
+            normal_illuminance,
+            frame: Frame::from_z_x(to_sun, to_sun.any_orthonormal_vector()),
+        }
+    }
+
+    /// Unit vector towards the sun's centre.
+    pub fn to_sun(&self) -> DVec3 {
+        self.to_sun
+    }
+
+    /// Angular radius, degrees.
+    pub fn half_angle_deg(&self) -> f64 {
+        self.half_angle_rad.to_degrees()
+    }
+
+    /// Illuminance (lx) or irradiance (W/m²) on a surface facing the sun.
+    pub fn normal_illuminance(&self) -> f64 {
+        self.normal_illuminance
+    }
+
+    /// The disk's radiance (luminance): E_n / (π sin²α), W/(m²·sr) or cd/m²; ∞ for α = 0.
+    pub fn luminance(&self) -> f64 {
+        let s = self.half_angle_rad.sin();
+        self.normal_illuminance / (PI * s * s)
+    }
+}
+
+impl Light for SunLight {
+    fn kind(&self) -> &'static str {
+        "sun"
+    }
+    fn illuminance(&self, _p: DVec3, n: DVec3) -> f64 {
+        let cos_t = self.to_sun.dot(n);
+        let (sin_a, cos_a) = self.half_angle_rad.sin_cos();
+        if cos_t >= sin_a {
+            return self.normal_illuminance * cos_t;
+        }
+        if cos_t <= -sin_a || sin_a == 0.0 {
+            return 0.0;
+        }
+        // The disk's tangent circle at unit distance: centre cos²α along the axis, radius
+        // sin α cos α, partly below the horizon.
+        let c = self.to_sun * (cos_a * cos_a);
+        self.luminance()
+            * disk_projected_solid_angle(c, -self.to_sun, sin_a * cos_a, DVec3::ZERO, n)
+    }
+    fn flux(&self) -> Option<f64> {
+        None
+    }
+    fn origin(&self) -> LightOrigin {
+        if self.half_angle_rad == 0.0 {
+            LightOrigin::Direction(-self.to_sun)
+        } else {
+            LightOrigin::Area
+        }
+    }
+    fn sample(&self, p: DVec3, n: DVec3, u: [f64; 2]) -> Option<LightSample> {
+        if self.half_angle_rad == 0.0 {
+            return Some(LightSample {
+                wi: self.to_sun,
+                distance: f64::INFINITY,
+                illuminance: self.illuminance(p, n),
+                pdf: None,
+            });
+        }
+        // Uniform in the cone's solid angle.
+        let cos_a = self.half_angle_rad.cos();
+        let cos_t = 1.0 - u[0] * (1.0 - cos_a);
+        let sin_t = (1.0 - cos_t * cos_t).max(0.0).sqrt();
+        let phi = 2.0 * PI * u[1];
+        let wi = self
+            .frame
+            .to_world(DVec3::new(sin_t * phi.cos(), sin_t * phi.sin(), cos_t));
+        let pdf = 1.0 / (2.0 * PI * (1.0 - cos_a));
+        Some(LightSample {
+            wi,
+            distance: f64::INFINITY,
+            illuminance: self.luminance() * n.dot(wi).max(0.0) / pdf,
+            pdf: Some(pdf),
+        })
+    }
+    fn position(&self) -> Option<DVec3> {
+        None
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn cosine_law_and_setting_sun() {
+        let s = SunLight::new(DVec3::new(0.0, -1.0, 1.0), 0.2665, 100_000.0);
+        let e = s.illuminance(DVec3::ZERO, DVec3::Z);
+        assert!((e / (100_000.0 * 0.5f64.sqrt()) - 1.0).abs() < 1e-14);
+        // A surface whose horizon cuts the disk in half sees half of its cos-weighted light,
+        // for a tiny disk L ∫ y dA over the half disk = (E_n / πα²)(2α³/3) = E_n 2α/(3π).
+        let n = DVec3::new(0.0, -1.0, -1.0).normalize();
+        let half = s.illuminance(DVec3::ZERO, n);
+        let a = 0.2665f64.to_radians();
+        let want = 100_000.0 * 2.0 * a / (3.0 * PI);
+        assert!((half / want - 1.0).abs() < 1e-3, "{half} vs {want}");
+        // Integrating the samples reproduces the closed form, in and out of the horizon.
+        for n in [DVec3::Z, n, DVec3::new(0.0, -1.0, -0.999).normalize()] {
+            let k = 200;
+            let mut sum = 0.0;
+            for i in 0..k {
+                for j in 0..k {
+                    let u = [(i as f64 + 0.5) / k as f64, (j as f64 + 0.5) / k as f64];
+                    sum += s.sample(DVec3::ZERO, n, u).unwrap().illuminance;
+                }
+            }
+            let est = sum / (k * k) as f64;
+            let exact = s.illuminance(DVec3::ZERO, n);
+            assert!((est - exact).abs() <= 2e-3 * exact, "{n}: {est} vs {exact}");
+        }
+    }
+}

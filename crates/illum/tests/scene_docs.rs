@@ -84,6 +84,8 @@ fn every_example_in_the_scene_docs_parses_and_computes() {
         "rectangle",
         "polygon",
         "tube",
+        "sun",
+        "sky",
     ];
     for t in want {
         assert!(types.contains(t), "no example of {t}");

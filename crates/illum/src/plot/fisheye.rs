@@ -46,6 +46,9 @@ impl Projection {
     }
 }
 
+/// Luminance → position on the colour scale (0–1).
+type ColourMap = Box<dyn Fn(f64) -> f64>;
+
 /// The colour scale of a picture.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum Scale {
@@ -97,7 +100,7 @@ pub fn fisheye_svg(
         return Err(PlotError::Empty("the sky has no luminance".into()));
     }
     // The colour of a luminance (0–1), the legend's ticks (position, label) and its top.
-    let (map, ticks, top): (Box<dyn Fn(f64) -> f64>, Vec<(f64, String)>, f64) = match scale {
+    let (map, ticks, top): (ColourMap, Vec<(f64, String)>, f64) = match scale {
         Scale::Linear => {
             let (ticks, top) = legend_scale(hi);
             let st = if ticks.len() > 1 {

@@ -609,8 +609,10 @@ pub fn solve(
             .map(|(p, d)| p.area * (d[0] + d[1] + d[2]) / 3.0)
             .sum::<f64>()
             / patches.iter().map(|p| p.area).sum::<f64>().max(1e-300);
+        // Kept patches keep their values; only the new ones are computed.
         let mut next = Vec::with_capacity(patches.len());
-        let mut split_any = false;
+        let mut kept: Vec<Option<[f64; 3]>> = Vec::with_capacity(patches.len());
+        let mut fresh = Vec::new();
         for (p, d) in patches.iter().zip(&d3) {
             let mean = (d[0] + d[1] + d[2]) / 3.0;
             let spread = d.iter().copied().fold(f64::NEG_INFINITY, f64::max)
@@ -618,17 +620,25 @@ pub fn solve(
             if p.area / 4.0 >= opt.min_patch_area
                 && spread > opt.refine_threshold * mean.max(0.1 * mean_all)
             {
-                next.extend(p.split());
-                split_any = true;
+                for c in p.split() {
+                    next.push(c);
+                    kept.push(None);
+                    fresh.push(c);
+                }
             } else {
                 next.push(*p);
+                kept.push(Some(*d));
             }
         }
-        if !split_any {
+        if fresh.is_empty() {
             break;
         }
+        let mut computed = direct_at_patches(lights, &fresh, occ, sopt).into_iter();
         patches = next;
-        d3 = direct_at_patches(lights, &patches, occ, sopt);
+        d3 = kept
+            .into_iter()
+            .map(|d| d.or_else(|| computed.next()).unwrap_or([0.0; 3]))
+            .collect();
     }
     let direct: Vec<f64> = d3.iter().map(|d| (d[0] + d[1] + d[2]) / 3.0).collect();
     let faces = FaceSet::new(surfaces);

@@ -311,23 +311,62 @@ pub struct SolarPosition {
 /// Sun radius plus atmospheric refraction at the horizon, degrees (§3.14).
 const HORIZON_DEG: f64 = 0.266_67 + 0.566_7;
 
+/// The constants of a site in §3.11: sin φ, cos φ and the observer's x = ρ cos φ′ and
+/// y = ρ sin φ′ (earth radii).
+#[derive(Clone, Copy, Debug)]
+struct SiteTerms {
+    sin_phi: f64,
+    cos_phi: f64,
+    x: f64,
+    y: f64,
+}
+
+impl SiteTerms {
+    fn new(site: &Site) -> SiteTerms {
+        let phi = site.latitude_deg.to_radians();
+        let u = (0.996_647_19 * phi.tan()).atan();
+        let (sin_phi, cos_phi) = phi.sin_cos();
+        let (su, cu) = u.sin_cos();
+        SiteTerms {
+            sin_phi,
+            cos_phi,
+            x: cu + site.elevation_m / 6_378_140.0 * cos_phi,
+            y: 0.996_647_19 * su + site.elevation_m / 6_378_140.0 * sin_phi,
+        }
+    }
+}
+
 /// The site's part (§3.10–3.15).
 pub fn topocentric(g: &Geocentric, site: &Site) -> SolarPosition {
-    let phi = site.latitude_deg.to_radians();
+    topocentric_with(g, site, &SiteTerms::new(site))
+}
+
+/// §3.10–3.15 with the site's constants computed once. The sines and cosines of Δα and δ′
+/// come from the arguments of their atan2 (and those of H′ = H − Δα by the difference
+/// formulas) rather than from the angles, which saves six transcendental calls and agrees
+/// with the report's formulas to rounding.
+fn topocentric_with(g: &Geocentric, site: &Site, st: &SiteTerms) -> SolarPosition {
     // §3.10
     let h = limit360(g.nu_deg + site.longitude_deg - g.alpha_deg).to_radians();
+    let (sh, ch) = h.sin_cos();
     // §3.11
-    let xi = (8.794 / (3600.0 * g.r_au)).to_radians();
-    let u = (0.996_647_19 * phi.tan()).atan();
-    let x = u.cos() + site.elevation_m / 6_378_140.0 * phi.cos();
-    let y = 0.996_647_19 * u.sin() + site.elevation_m / 6_378_140.0 * phi.sin();
-    let delta = g.delta_deg.to_radians();
-    let d_alpha = (-x * xi.sin() * h.sin()).atan2(delta.cos() - x * xi.sin() * h.cos());
-    let delta_p =
-        ((delta.sin() - y * xi.sin()) * d_alpha.cos()).atan2(delta.cos() - x * xi.sin() * h.cos());
+    let sxi = (8.794 / (3600.0 * g.r_au)).to_radians().sin();
+    let (sd, cd) = g.delta_deg.to_radians().sin_cos();
+    let num = -st.x * sxi * sh;
+    let den = cd - st.x * sxi * ch;
+    let d_alpha = num.atan2(den);
+    let r1 = num.hypot(den);
+    let (sin_da, cos_da) = (num / r1, den / r1);
+    let yy = (sd - st.y * sxi) * cos_da;
+    let delta_p = yy.atan2(den);
+    let r2 = yy.hypot(den);
+    let (sin_dp, cos_dp) = (yy / r2, den / r2);
     let h_p = h - d_alpha;
+    let cos_hp = ch * cos_da + sh * sin_da;
+    let sin_hp = sh * cos_da - ch * sin_da;
     // §3.12–3.13
-    let e0 = (phi.sin() * delta_p.sin() + phi.cos() * delta_p.cos() * h_p.cos())
+    let e0 = (st.sin_phi * sin_dp + st.cos_phi * cos_dp * cos_hp)
+        .clamp(-1.0, 1.0)
         .asin()
         .to_degrees();
     let de = if e0 >= -HORIZON_DEG {
@@ -337,10 +376,9 @@ pub fn topocentric(g: &Geocentric, site: &Site) -> SolarPosition {
         0.0
     };
     let e = e0 + de;
-    // §3.15
-    let gamma = h_p
-        .sin()
-        .atan2(h_p.cos() * phi.sin() - delta_p.tan() * phi.cos())
+    // §3.15, Γ = atan2(sin H′, cos H′ sin φ − tan δ′ cos φ), both arguments × cos δ′ > 0.
+    let gamma = (sin_hp * cos_dp)
+        .atan2(cos_hp * st.sin_phi * cos_dp - sin_dp * st.cos_phi)
         .to_degrees();
     SolarPosition {
         zenith_deg: 90.0 - e0,
@@ -364,13 +402,32 @@ pub fn position(unix_s: f64, site: &Site, delta_t_s: f64) -> SolarPosition {
 /// once per time, in parallel.
 pub fn positions(times_unix_s: &[f64], sites: &[Site], delta_t_s: f64) -> Vec<SolarPosition> {
     use rayon::prelude::*;
-    times_unix_s
-        .par_iter()
-        .flat_map_iter(|&t| {
+    let terms: Vec<SiteTerms> = sites.iter().map(SiteTerms::new).collect();
+    if sites.is_empty() {
+        return Vec::new();
+    }
+    let blank = SolarPosition {
+        zenith_deg: 0.0,
+        apparent_zenith_deg: 0.0,
+        azimuth_deg: 0.0,
+        elevation_deg: 0.0,
+        right_ascension_deg: 0.0,
+        declination_deg: 0.0,
+        hour_angle_deg: 0.0,
+        distance_au: 0.0,
+        equation_of_time_min: 0.0,
+    };
+    // One row of sites per instant, written in place.
+    let mut out = vec![blank; times_unix_s.len() * sites.len()];
+    out.par_chunks_mut(sites.len())
+        .zip(times_unix_s.par_iter())
+        .for_each(|(row, &t)| {
             let g = Geocentric::at(t, delta_t_s);
-            sites.iter().map(move |s| topocentric(&g, s))
-        })
-        .collect()
+            for ((o, s), st) in row.iter_mut().zip(sites).zip(&terms) {
+                *o = topocentric_with(&g, s, st);
+            }
+        });
+    out
 }
 
 /// Sunrise, transit and sunset (A.2) as Unix times: the transit in the UT day holding the

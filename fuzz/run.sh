@@ -15,7 +15,8 @@ seed() {
 }
 seed ies "$shared"/*.ies "$shared"/*.IES "$shared"/malformed/* ../crates/illum/tests/fixtures/*.ies
 seed ldt "$shared"/*.ldt ../crates/illum/tests/fixtures/*.ldt
-mkdir -p corpus/unit_expr corpus/spectrum_file corpus/scene
+mkdir -p corpus/unit_expr corpus/spectrum_file corpus/scene corpus/obj
+seed obj ../examples/*.obj
 seed scene ../examples/*.toml ../bench/scenes/*.toml
 # Every example of docs/scene.md as a seed of its own.
 awk '/^```toml$/{n++; f=sprintf("corpus/scene/doc%02d.toml", n); next} /^```$/{f=""} f{print > f}' ../docs/scene.md
@@ -23,7 +24,7 @@ printf 'lm/(m^2*sr)' > corpus/unit_expr/a; printf 'W m⁻² sr⁻¹' > corpus/un
 printf '400,1\n500,2\n600,1\n' > corpus/spectrum_file/a
 printf '{"wavelengths_nm": [400, 500], "values": [1, 2]}' > corpus/spectrum_file/b
 status=0
-for t in ies ldt unit_expr spectrum_file scene; do
+for t in ies ldt unit_expr spectrum_file scene obj; do
   echo "== fuzz $t for ${secs}s"
   if ! cargo +nightly fuzz run "$t" "corpus/$t" -- -max_total_time="$secs" -rss_limit_mb=2048 -max_len=1048576 2>&1 | tail -n 3; then
     status=1

@@ -133,7 +133,9 @@ fn run_render(a: &RenderArgs) -> CliResult {
         }
         SkyModel::parse(&a.model).map_err(bad)?
     };
-    let base = Sky::new(model, zs, a.sun_azimuth);
+    let base = Sky::new(model, zs, a.sun_azimuth)
+        .validated()
+        .map_err(CliError::input)?;
     let positive = |flag: &str, v: f64| {
         if v > 0.0 && v.is_finite() {
             Ok(v)

@@ -34,14 +34,25 @@ pub struct ObjMesh {
     pub dropped: usize,
 }
 
-/// Reads an OBJ file.
+/// Largest OBJ file read, bytes (about 5 million triangles).
+pub const MAX_FILE_BYTES: u64 = 512 * 1024 * 1024;
+
+/// Reads an OBJ file (at most [`MAX_FILE_BYTES`]).
 pub fn read(path: &Path) -> Result<ObjMesh, ObjError> {
-    let bytes = std::fs::read(path).map_err(|e| ObjError {
+    let fail = |message: String| ObjError {
         file: path.display().to_string(),
         line: 0,
         field: "file".into(),
-        message: format!("cannot read: {e}"),
-    })?;
+        message,
+    };
+    let meta = std::fs::metadata(path).map_err(|e| fail(format!("cannot read: {e}")))?;
+    if meta.len() > MAX_FILE_BYTES {
+        return Err(fail(format!(
+            "{} bytes: OBJ files are limited to {MAX_FILE_BYTES} bytes",
+            meta.len()
+        )));
+    }
+    let bytes = std::fs::read(path).map_err(|e| fail(format!("cannot read: {e}")))?;
     parse(
         &String::from_utf8_lossy(&bytes),
         &path.display().to_string(),

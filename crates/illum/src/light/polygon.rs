@@ -1,6 +1,8 @@
 //! Uniform Lambertian planar polygon (and rectangle): Lambert's formula
 //! E = L Ω, Ω = ½ Σᵢ γᵢ n·Nᵢ, after clipping the polygon to the receiver's upper half-space.
-//! Exact for convex and non-convex polygons and for polygons crossing the horizon.
+//! Exact for convex and non-convex polygons and for polygons crossing the horizon. A receiver
+//! in the source's plane sees it edge-on: E = 0 (the limit from the front would be π L over
+//! the polygon's interior, from behind 0; the plane itself is taken as neither).
 
 use super::lambert::{polygon_projected_solid_angle, segment_term};
 use super::{area_sample, planar_facing, AreaEmission, Light, LightOrigin, LightSample};
@@ -19,6 +21,9 @@ pub struct PolygonLight {
     /// Triangles (vertex indices) and cumulative area fractions, for sampling.
     triangles: Vec<[usize; 3]>,
     cdf: Vec<f64>,
+    /// Receivers closer to the plane than this (10⁻¹² × √area, m) are in it: they see the
+    /// source edge-on and receive nothing (as for disks).
+    plane_tol: f64,
 }
 
 impl PolygonLight {
@@ -35,12 +40,14 @@ impl PolygonLight {
         for c in &mut cdf {
             *c /= acc;
         }
+        let plane_tol = 1e-12 * polygon.area().sqrt();
         PolygonLight {
             kind: "polygon",
             polygon,
             emission,
             triangles,
             cdf,
+            plane_tol,
         }
     }
 
@@ -107,8 +114,8 @@ fn lambert_row(light: &PolygonLight, points: &[DVec3], n: DVec3, out: &mut [f64]
             }
         }
         for i in 0..m {
-            let front = (pb[i] - v0).dot(nrm) > 0.0;
-            if !planar_facing(&light.emission, front) {
+            let side = (pb[i] - v0).dot(nrm);
+            if side.abs() <= light.plane_tol || !planar_facing(&light.emission, side > 0.0) {
                 continue;
             }
             ob[i] += if above[i] {
@@ -125,8 +132,8 @@ impl Light for PolygonLight {
         self.kind
     }
     fn illuminance(&self, p: DVec3, n: DVec3) -> f64 {
-        let front = (p - self.polygon.vertices()[0]).dot(self.polygon.normal()) > 0.0;
-        if !planar_facing(&self.emission, front) {
+        let side = (p - self.polygon.vertices()[0]).dot(self.polygon.normal());
+        if side.abs() <= self.plane_tol || !planar_facing(&self.emission, side > 0.0) {
             return 0.0;
         }
         self.emission.luminance * self.projected_solid_angle(p, n).abs()

@@ -245,5 +245,8 @@ pub(super) fn sky_model(
             ));
         }
     }
-    Ok((Sky::new(model, zs, azs), dhi))
+    let sky = Sky::new(model, zs, azs)
+        .validated()
+        .map_err(|e| tb.err("model", e))?;
+    Ok((sky, dhi))
 }

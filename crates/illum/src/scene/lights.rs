@@ -513,6 +513,14 @@ pub(super) fn parse_lights(
                 Arc::new(TubeLight::new(start, end, radius, luminance))
             }
         };
+        if let Some(f) = light.flux() {
+            if !f.is_finite() {
+                return Err(tb.err(
+                    "",
+                    format!("its flux ({f}) is not finite: the emission is too large for the light's size"),
+                ));
+            }
+        }
         if let LightOrigin::Point(p) = light.origin() {
             if !p.is_finite() {
                 return Err(tb.err("position", "must be finite"));

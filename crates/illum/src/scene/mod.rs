@@ -207,15 +207,26 @@ impl Scene {
 /// Largest number of points in one grid.
 pub const MAX_GRID_POINTS: usize = 50_000_000;
 
-/// Reads a scene file.
+/// Largest scene file read, bytes.
+pub const MAX_FILE_BYTES: u64 = 16 * 1024 * 1024;
+
+/// Reads a scene file (at most [`MAX_FILE_BYTES`]).
 pub fn load(path: &Path) -> Result<Scene, SceneError> {
-    let text = std::fs::read_to_string(path).map_err(|e| SceneError {
+    let fail = |message: String| SceneError {
         path: path.to_path_buf(),
         line: 0,
         table: String::new(),
         key: String::new(),
-        message: format!("cannot read: {e}"),
-    })?;
+        message,
+    };
+    let meta = std::fs::metadata(path).map_err(|e| fail(format!("cannot read: {e}")))?;
+    if meta.len() > MAX_FILE_BYTES {
+        return Err(fail(format!(
+            "{} bytes: scene files are limited to {MAX_FILE_BYTES} bytes (put meshes in OBJ files)",
+            meta.len()
+        )));
+    }
+    let text = std::fs::read_to_string(path).map_err(|e| fail(format!("cannot read: {e}")))?;
     let base = path.parent().map(Path::to_path_buf).unwrap_or_default();
     parse(&text, path, &base)
 }

@@ -7,6 +7,10 @@ use std::path::Path;
 use toml::de::{DeTable, DeValue};
 use toml::Spanned;
 
+/// Largest magnitude of a vector component (coordinates in m or ft, directions), 10⁹: far
+/// beyond any building or site, small enough that products of coordinates stay finite.
+pub const MAX_COORDINATE: f64 = 1e9;
+
 /// 1-based line of a byte offset.
 pub(crate) fn line_of(text: &str, offset: usize) -> usize {
     text[..offset.min(text.len())].matches('\n').count() + 1
@@ -170,6 +174,7 @@ impl<'a, 'i> Table<'a, 'i> {
     }
 
     /// A number that must be > 0.
+    /// A length (m or ft) of at least 10⁻⁹.
     pub fn positive(&self, key: &str) -> Result<f64, SceneError> {
         let v = self.f64_req(key)?;
         if v <= 0.0 {
@@ -177,6 +182,13 @@ impl<'a, 'i> Table<'a, 'i> {
                 self.line_of_key(key),
                 key,
                 format!("must be greater than 0, found {v}"),
+            ));
+        }
+        if v < 1e-9 {
+            return Err(self.err_at(
+                self.line_of_key(key),
+                key,
+                format!("{v} is below the smallest length illum takes, 1e-9"),
             ));
         }
         Ok(v)
@@ -215,6 +227,7 @@ impl<'a, 'i> Table<'a, 'i> {
         }
     }
 
+    /// A vector [x, y, z] of finite numbers within ±[`MAX_COORDINATE`].
     fn vec_of(&self, v: &DeValue, line: usize, key: &str) -> Result<DVec3, SceneError> {
         let DeValue::Array(a) = v else {
             return Err(self.err_at(
@@ -233,6 +246,13 @@ impl<'a, 'i> Table<'a, 'i> {
         let mut c = [0.0; 3];
         for (i, e) in a.iter().enumerate() {
             c[i] = self.number_of(e.get_ref(), line, key)?;
+            if c[i].abs() > MAX_COORDINATE {
+                return Err(self.err_at(
+                    line,
+                    key,
+                    format!("{} is beyond ±{MAX_COORDINATE:e}", c[i]),
+                ));
+            }
         }
         Ok(DVec3::from_array(c))
     }
@@ -256,10 +276,17 @@ impl<'a, 'i> Table<'a, 'i> {
             (None, Some(d)) => d,
             (None, None) => return Err(self.err(key, format!("missing key '{key}'"))),
         };
-        if v.length_squared() < 1e-24 {
+        // Scaled by its largest component first, so that huge components do not overflow.
+        let m = v.abs().max_element();
+        let u = if m > 0.0 {
+            (v / m).normalize()
+        } else {
+            DVec3::ZERO
+        };
+        if m.is_nan() || m <= 1e-12 || !u.is_finite() {
             return Err(self.err_at(self.line_of_key(key), key, "must be a non-zero vector"));
         }
-        Ok(v.normalize())
+        Ok(u)
     }
 
     /// A list of vectors.

@@ -229,6 +229,33 @@ impl Sky {
         sky
     }
 
+    /// The sky if its distribution is usable: a positive zenith luminance and a positive,
+    /// finite horizontal illuminance. Perez inputs far outside the model's fitted range (a
+    /// large diffuse irradiance with the sun on the horizon, say) can give a distribution
+    /// that is negative, hence clamped to zero, almost everywhere.
+    pub fn validated(self) -> Result<Sky, String> {
+        let z = self.unnormalised(DVec3::Z);
+        let e = Sky {
+            norm: 1.0 / z,
+            ..self
+        }
+        .horizontal_illuminance();
+        if z > 0.0 && z.is_finite() && e > 0.0 && e.is_finite() {
+            Ok(self)
+        } else {
+            Err(format!(
+                "the {} sky gives no positive luminance at the zenith or over the sky for these inputs{}",
+                self.model.name(),
+                match self.model {
+                    SkyModel::Perez { epsilon, delta } => format!(
+                        " (ε = {epsilon:.3}, Δ = {delta:.3}: outside the model's fitted range)"
+                    ),
+                    _ => String::new(),
+                }
+            ))
+        }
+    }
+
     /// The same sky scaled to a zenith luminance.
     pub fn with_zenith_luminance(mut self, lz: f64) -> Sky {
         self.zenith_luminance = lz;

@@ -459,9 +459,10 @@ fn summary(
 ) -> String {
     let q = scene.quantity;
     let mut t = format!(
-        "{} — {} lights, {} in {}{}\n",
+        "{} — {} light{}, {} in {}{}\n",
         scene.name,
         scene.lights.len(),
+        if scene.lights.len() == 1 { "" } else { "s" },
         q.name(),
         q.unit(),
         if doc.interreflection.is_some() {

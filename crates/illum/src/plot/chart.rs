@@ -154,17 +154,35 @@ impl LineChart {
             }
         }
         svg.raw("</g>");
-        for m in &self.markers {
-            if m.x >= xmin && m.x <= xmax {
-                svg.text(
-                    sx(m.x) + 3.0,
-                    top + 14.0,
-                    &m.label,
-                    11.0,
-                    Anchor::Start,
-                    "#444",
-                );
+        // Labels left to right, each dropped a line below the previous one when it would
+        // run into it (about 6.5 px per character at 11 px).
+        let mut shown: Vec<&Marker> = self
+            .markers
+            .iter()
+            .filter(|m| m.x >= xmin && m.x <= xmax)
+            .collect();
+        shown.sort_by(|a, b| a.x.total_cmp(&b.x));
+        let mut rows_end: Vec<f64> = Vec::new();
+        for m in shown {
+            let x0 = sx(m.x) + 3.0;
+            let row = rows_end
+                .iter()
+                .position(|&end| x0 > end + 4.0)
+                .unwrap_or(rows_end.len());
+            let end = x0 + 6.5 * m.label.chars().count() as f64;
+            if row == rows_end.len() {
+                rows_end.push(end);
+            } else {
+                rows_end[row] = end;
             }
+            svg.text(
+                x0,
+                top + 14.0 + 13.0 * row as f64,
+                &m.label,
+                11.0,
+                Anchor::Start,
+                "#444",
+            );
         }
         // Legend, top right inside the plot.
         if self.series.len() > 1 || self.series.first().is_some_and(|s| !s.name.is_empty()) {

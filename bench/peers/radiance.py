@@ -17,6 +17,7 @@ import argparse
 import json
 import os
 import shutil
+import statistics
 import subprocess
 import sys
 import tempfile
@@ -179,6 +180,26 @@ def run_illum(exe, scene_path, procs, tmp):
     return np.array(json.load(open(out))["grids"][0]["values"]), dt
 
 
+RUNS = 5
+
+
+def alternate(fns, runs=None):
+    """Runs each callable once to warm up, then `runs` rounds in alternation (A B A B …).
+    Each callable returns (values, seconds); returns the last values and the median seconds
+    of each."""
+    runs = RUNS if runs is None else runs
+    for f in fns:
+        f()
+    times = [[] for _ in fns]
+    vals = [None for _ in fns]
+    for _ in range(max(runs, 1)):
+        for k, f in enumerate(fns):
+            v, dt = f()
+            vals[k] = v
+            times[k].append(dt)
+    return vals, [statistics.median(t) for t in times]
+
+
 def grid_size(g):
     if "points" in g:
         return g["points"]
@@ -196,19 +217,29 @@ AMBIENT = {
 }
 
 
-def radiosity_suite(exe, procs):
+def radiosity_suite(exe, procs, quick=False):
     """Interreflection: illum's default solution and Radiance -ab 3 (and -ab 5) against a
-    converged illum reference (patches of at most 0.04 m², tolerance 1e-6)."""
+    converged illum reference (patches of at most 0.04 m², tolerance 1e-6). Radiance's runs
+    take minutes, so they are timed over 3 alternating runs (1 with --quick, office and -ab 3
+    only)."""
     rows = []
-    for label, rel_path in [("office", "examples/office.toml"),
-                            ("open plan, 40 luminaires", "bench/scenes/openplan.toml")]:
+    runs = 1 if quick else 3
+    ambient = dict(list(AMBIENT.items())[:1]) if quick else AMBIENT
+    scenes = [("office", "examples/office.toml")]
+    if not quick:
+        scenes.append(("open plan, 40 luminaires", "bench/scenes/openplan.toml"))
+    for label, rel_path in scenes:
         src = os.path.join(ROOT, rel_path)
         with tempfile.TemporaryDirectory() as tmp:
             scene, oct_path = write_radiance_scene(src, tmp)
             g = scene["grid"][0]
             n1, n2 = grid_size(g)
             pts, nrm = grid_points(g, n1, n2)
-            ill, t_illum = run_illum(exe, src, procs, tmp)
+            fns = [lambda: run_illum(exe, src, procs, tmp)]
+            fns += [lambda o=opts: run_radiance(oct_path, pts, nrm, procs, o)
+                    for opts in ambient.values()]
+            vals, meds = alternate(fns, runs)
+            ill, t_illum = vals[0], meds[0]
             ref_path = os.path.join(os.path.dirname(src), ".peer_ref_" + os.path.basename(src))
             text = open(src).read()
             text = text.replace("max_patch_area = 0.25", "max_patch_area = 0.04\ntolerance = 1e-6")
@@ -225,11 +256,12 @@ def radiosity_suite(exe, procs):
                 return float(r.mean()), float(r.max()), float((v.mean() - ref.mean()) / ref.mean())
             rows.append((label, "illum (default patches)", len(pts), t_illum, *diff(ill)))
             rows.append((label, "illum reference (0.04 m² patches)", len(pts), t_ref, 0.0, 0.0, 0.0))
-            for name, opts in AMBIENT.items():
-                rad, t_rad = run_radiance(oct_path, pts, nrm, procs, opts)
+            for k, name in enumerate(ambient):
+                rad, t_rad = vals[k + 1], meds[k + 1]
                 rows.append((label, f"Radiance rtrace {name}", len(pts), t_rad, *diff(rad)))
     lines = [f"Interreflection: work-plane illuminance (direct + indirect), {procs} processes/threads,"
-             " end-to-end wall time; differences against illum's converged reference", "",
+             f" end-to-end wall time (median of {runs} alternating runs after a warm-up); differences"
+             " against illum's converged reference", "",
              "| scene | program | points | time (s) | mean / max relative difference | Eavg difference |",
              "| --- | --- | ---: | ---: | --- | ---: |"]
     for r in rows:
@@ -260,13 +292,17 @@ def direct_suite(a, exe):
                 scene, oct_path = write_radiance_scene(scene_path, tmp)
                 g = scene["grid"][0]
                 pts, nrm = grid_points(g, *grid_size(g))
-                ill, t_illum = run_illum(exe, scene_path, a.procs, tmp)
+                fns = [lambda: run_illum(exe, scene_path, a.procs, tmp)]
+                fns += [lambda e=extra: run_radiance(oct_path, pts, nrm, a.procs, e)
+                        for _, extra in extra_sets]
+                vals, meds = alternate(fns)
+                ill, t_illum = vals[0], meds[0]
                 exact = closed_form(name, pts)
                 if exact is not None:
                     err = np.abs(ill - exact) / exact
                     exact_rows.append((name, len(pts), float(err.max()), float(err.mean())))
-                for label, extra in extra_sets:
-                    rad, t_rad = run_radiance(oct_path, pts, nrm, a.procs, extra)
+                for k, (label, extra) in enumerate(extra_sets):
+                    rad, t_rad = vals[k + 1], meds[k + 1]
                     lit = ill > 1e-3 * ill.max()
                     relerr = np.abs(rad[lit] - ill[lit]) / ill[lit]
                     rows.append(dict(scene=name, settings=label, points=len(pts),
@@ -279,7 +315,7 @@ def direct_suite(a, exe):
             finally:
                 os.remove(scene_path)
     lines = [f"illum vs Radiance rtrace -I -ab 0, {a.n} x {a.n} grid, {a.procs} processes/threads"
-             " (end-to-end wall time)", "",
+             f" (end-to-end wall time, median of {RUNS} alternating runs after a warm-up)", "",
              "| scene | Radiance settings | illum points/s | Radiance points/s | illum speed-up |"
              " Radiance vs illum: mean / p99 / max relative difference |",
              "| --- | --- | ---: | ---: | ---: | --- |"]
@@ -299,7 +335,11 @@ def main():
     ap.add_argument("--procs", type=int, default=os.cpu_count() or 1)
     ap.add_argument("--out")
     ap.add_argument("--suite", choices=["direct", "radiosity", "all"], default="all")
+    ap.add_argument("--runs", type=int, default=5, help="counted runs per program, after a warm-up")
+    ap.add_argument("--quick", action="store_true", help="fewer runs, office only for radiosity")
     a = ap.parse_args()
+    global RUNS
+    RUNS = a.runs
     bindir, lib = radiance_bin()
     os.environ["PATH"] = bindir + os.pathsep + os.environ["PATH"]
     os.environ["RAYPATH"] = "." + os.pathsep + lib
@@ -309,7 +349,7 @@ def main():
     if a.suite in ("direct", "all"):
         report += direct_suite(a, exe)
     if a.suite in ("radiosity", "all"):
-        report += "\n" + radiosity_suite(exe, a.procs)
+        report += "\n" + radiosity_suite(exe, a.procs, a.quick)
     print(report)
     if a.out:
         open(a.out, "w").write(report)

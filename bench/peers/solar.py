@@ -48,8 +48,9 @@ def pvlib_run(lat, lon, t, numthreads):
     return out
 
 
-def time_pvlib(lat, lon, t, numba):
-    """Seconds for all sites, in a fresh interpreter so that PVLIB_USE_NUMBA takes effect."""
+def time_pvlib(lat, lon, t, numba, runs=3):
+    """Median seconds for all sites over `runs` runs, in a fresh interpreter so that
+    PVLIB_USE_NUMBA takes effect."""
     code = f"""
 import os, sys, time, json
 import numpy as np
@@ -62,9 +63,13 @@ if {numba!r}:
     import pvlib.spa as spa
     assert spa.USE_NUMBA, "numba did not load"
     pvlib_run(lat[:1], lon[:1], t, threads)  # compile
-s = time.perf_counter()
-pvlib_run(lat, lon, t, threads)
-print(time.perf_counter() - s)
+times = []
+for _ in range({runs}):
+    s = time.perf_counter()
+    pvlib_run(lat, lon, t, threads)
+    times.append(time.perf_counter() - s)
+times.sort()
+print(times[len(times) // 2])
 """
     env = dict(os.environ)
     if numba:
@@ -104,6 +109,7 @@ def main():
     ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
     ap.add_argument("--sites", type=int, default=1000)
     ap.add_argument("--skip-cargo", action="store_true", help="reuse the last criterion results")
+    ap.add_argument("--runs", type=int, default=3, help="pvlib runs (median)")
     ap.add_argument("--out")
     a = ap.parse_args()
     lat, lon = sites(a.sites)
@@ -119,7 +125,7 @@ def main():
         illum_s = json.load(f)["mean"]["point_estimate"] * 1e-9 * a.sites / 1000
     rows = [("illum (criterion mean, rayon, all cores)", illum_s)]
     for name, numba in (("pvlib nrel_numpy", False), ("pvlib nrel_numba", True)):
-        s, err = time_pvlib(lat, lon, t, numba)
+        s, err = time_pvlib(lat, lon, t, numba, a.runs)
         if s is None:
             print(f"{name}: not run ({err})")
             continue

@@ -22,7 +22,7 @@ pub mod illuminance;
 pub mod light;
 pub mod photometry;
 pub mod plot;
-pub(crate) mod quadrature;
+pub mod quadrature;
 pub mod radiometry;
 pub mod radiosity;
 pub mod scene;

@@ -33,36 +33,7 @@ const ONE: AreaEmission = AreaEmission {
     two_sided: false,
 };
 
-/// Gauss–Legendre nodes/weights on [0, 1] (n points), computed by Newton iteration.
-fn gauss(n: usize) -> Vec<(f64, f64)> {
-    let mut out = Vec::with_capacity(n);
-    for i in 0..n {
-        let mut x = (PI * (i as f64 + 0.75) / (n as f64 + 0.5)).cos();
-        for _ in 0..100 {
-            let (mut p0, mut p1) = (1.0, x);
-            for k in 2..=n {
-                let p2 = ((2 * k - 1) as f64 * x * p1 - (k - 1) as f64 * p0) / k as f64;
-                p0 = p1;
-                p1 = p2;
-            }
-            let dp = n as f64 * (x * p1 - p0) / (x * x - 1.0);
-            let dx = p1 / dp;
-            x -= dx;
-            if dx.abs() < 1e-16 {
-                break;
-            }
-        }
-        let (mut p0, mut p1) = (1.0, x);
-        for k in 2..=n {
-            let p2 = ((2 * k - 1) as f64 * x * p1 - (k - 1) as f64 * p0) / k as f64;
-            p0 = p1;
-            p1 = p2;
-        }
-        let dp = n as f64 * (x * p1 - p0) / (x * x - 1.0);
-        out.push((0.5 * (1.0 - x), 1.0 / ((1.0 - x * x) * dp * dp)));
-    }
-    out
-}
+use illum::quadrature::gauss_legendre as gauss;
 
 /// ∫ over a triangle of L cos θ_s cos θ_r / r² dA (independent of Lambert's formula), with
 /// the receiver's horizon applied pointwise.

@@ -19,30 +19,7 @@ fn rel(a: f64, b: f64) -> f64 {
     (a - b).abs() / b.abs().max(1e-300)
 }
 
-/// Gauss–Legendre on [0, 1] (Golub–Welsch free: Newton on Legendre polynomials).
-fn gauss(n: usize) -> Vec<(f64, f64)> {
-    (0..n)
-        .map(|i| {
-            let mut x = (PI * (i as f64 + 0.75) / (n as f64 + 0.5)).cos();
-            let mut dp = 1.0;
-            for _ in 0..100 {
-                let (mut p0, mut p1) = (1.0, x);
-                for k in 2..=n {
-                    let p2 = ((2 * k - 1) as f64 * x * p1 - (k - 1) as f64 * p0) / k as f64;
-                    p0 = p1;
-                    p1 = p2;
-                }
-                dp = n as f64 * (x * p1 - p0) / (x * x - 1.0);
-                let dx = p1 / dp;
-                x -= dx;
-                if dx.abs() < 1e-15 {
-                    break;
-                }
-            }
-            (0.5 * (1.0 - x), 1.0 / ((1.0 - x * x) * dp * dp))
-        })
-        .collect()
-}
+use illum::quadrature::gauss_legendre as gauss;
 
 /// ∫ cosθ_r cosθ_s / d² dA over the triangle abc seen from p (normal n), integrand taken as 0
 /// behind the receiver: the caller clips at the horizon first, so it is smooth. Collapsed

@@ -7,7 +7,6 @@ use illum::geometry::bvh::{Bvh, Triangle};
 use illum::light::{AreaEmission, DiskLight, Light, PointLight, PolygonLight};
 use illum::shadow::{Occluders, ShadowMode, ShadowOptions};
 use proptest::prelude::*;
-use std::f64::consts::PI;
 
 fn rel(a: f64, b: f64) -> f64 {
     ((a - b) / b).abs()
@@ -109,36 +108,7 @@ fn umbra_is_exactly_zero() {
     }
 }
 
-/// Gauss–Legendre nodes and weights on [0, 1] (Newton on P_n).
-fn gauss(n: usize) -> Vec<(f64, f64)> {
-    let mut out = Vec::new();
-    for i in 0..n {
-        let mut x = (PI * (i as f64 + 0.75) / (n as f64 + 0.5)).cos();
-        for _ in 0..100 {
-            let (mut p0, mut p1) = (1.0, x);
-            for k in 2..=n {
-                let p2 = ((2 * k - 1) as f64 * x * p1 - (k - 1) as f64 * p0) / k as f64;
-                p0 = p1;
-                p1 = p2;
-            }
-            let dp = n as f64 * (x * p1 - p0) / (x * x - 1.0);
-            let dx = p1 / dp;
-            x -= dx;
-            if dx.abs() < 1e-16 {
-                break;
-            }
-        }
-        let (mut p0, mut p1) = (1.0, x);
-        for k in 2..=n {
-            let p2 = ((2 * k - 1) as f64 * x * p1 - (k - 1) as f64 * p0) / k as f64;
-            p0 = p1;
-            p1 = p2;
-        }
-        let dp = n as f64 * (x * p1 - p0) / (x * x - 1.0);
-        out.push((0.5 * (1.0 - x), 1.0 / ((1.0 - x * x) * dp * dp)));
-    }
-    out
-}
+use illum::quadrature::gauss_legendre as gauss;
 
 /// Independent reference: E at p (normal n) from the horizontal rectangle [x0, x1] × [y0, y1]
 /// at height h (luminance 1), occluded by triangles wholly between p and the source. For each

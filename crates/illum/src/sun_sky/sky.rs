@@ -323,8 +323,8 @@ impl Sky {
     pub fn illuminance(&self, n: DVec3) -> f64 {
         let n = n.normalize();
         let (nu, nphi) = (64, 256);
-        let gl = gauss_legendre(nu);
-        let gl_arc = gauss_legendre(nphi / 2);
+        let gl = crate::quadrature::gauss_legendre(nu);
+        let gl_arc = crate::quadrature::gauss_legendre(nphi / 2);
         let mut s = 0.0;
         let f = |u: f64, sz: f64, phi: f64| {
             let w = DVec3::new(phi.sin() * sz, phi.cos() * sz, u);
@@ -382,31 +382,6 @@ impl Sky {
     pub fn horizontal_illuminance(&self) -> f64 {
         self.illuminance(DVec3::Z)
     }
-}
-
-/// Gauss–Legendre nodes and weights on [0, 1].
-pub(crate) fn gauss_legendre(n: usize) -> Vec<(f64, f64)> {
-    (0..n)
-        .map(|i| {
-            let mut x = (PI * (i as f64 + 0.75) / (n as f64 + 0.5)).cos();
-            let mut dp = 1.0;
-            for _ in 0..100 {
-                let (mut p0, mut p1) = (1.0, x);
-                for k in 2..=n {
-                    let p2 = ((2 * k - 1) as f64 * x * p1 - (k - 1) as f64 * p0) / k as f64;
-                    p0 = p1;
-                    p1 = p2;
-                }
-                dp = n as f64 * (x * p1 - p0) / (x * x - 1.0);
-                let dx = p1 / dp;
-                x -= dx;
-                if dx.abs() < 1e-16 {
-                    break;
-                }
-            }
-            (0.5 * (1.0 - x), 1.0 / ((1.0 - x * x) * dp * dp))
-        })
-        .collect()
 }
 
 #[cfg(test)]

@@ -181,15 +181,17 @@ def run_illum(exe, scene_path, procs, tmp):
 
 
 RUNS = 5
+RADIOSITY_ALL = False
 
 
-def alternate(fns, runs=None):
-    """Runs each callable once to warm up, then `runs` rounds in alternation (A B A B …).
-    Each callable returns (values, seconds); returns the last values and the median seconds
-    of each."""
+def alternate(fns, runs=None, warm=True):
+    """Runs each callable once to warm up (unless `warm` is false), then `runs` rounds in
+    alternation (A B A B …). Each callable returns (values, seconds); returns the last values
+    and the median seconds of each."""
     runs = RUNS if runs is None else runs
-    for f in fns:
-        f()
+    if warm:
+        for f in fns:
+            f()
     times = [[] for _ in fns]
     vals = [None for _ in fns]
     for _ in range(max(runs, 1)):
@@ -209,11 +211,15 @@ def grid_size(g):
     return [max(1, round(l1 / sp)), max(1, round(l2 / sp))]
 
 
+# The base command's -lr 1 (enough for direct light) would cut every ambient path after one
+# bounce, so these set -lr 12 (later options win).
 AMBIENT = {
-    "-ab 3 -ad 1024 -as 512 -aa 0.1 -ar 256": ["-ab", "3", "-ad", "1024", "-as", "512", "-aa",
-                                              "0.1", "-ar", "256", "-lw", "1e-4", "-ds", "0"],
-    "-ab 5 -ad 2048 -as 512 -aa 0.1 -ar 256": ["-ab", "5", "-ad", "2048", "-as", "512", "-aa",
-                                              "0.1", "-ar", "256", "-lw", "1e-5", "-ds", "0"],
+    "-ab 3 -ad 1024 -as 512 -aa 0.1 -ar 256 -lr 12": ["-ab", "3", "-ad", "1024", "-as", "512", "-aa",
+                                                     "0.1", "-ar", "256", "-lw", "1e-4", "-ds", "0",
+                                                     "-lr", "12"],
+    "-ab 5 -ad 2048 -as 512 -aa 0.1 -ar 256 -lr 12": ["-ab", "5", "-ad", "2048", "-as", "512", "-aa",
+                                                     "0.1", "-ar", "256", "-lw", "1e-5", "-ds", "0",
+                                                     "-lr", "12"],
 }
 
 
@@ -223,10 +229,12 @@ def radiosity_suite(exe, procs, quick=False):
     take minutes, so they are timed over 3 alternating runs (1 with --quick, office and -ab 3
     only)."""
     rows = []
-    runs = 1 if quick else 3
+    # rtrace's interreflection runs take minutes each: one timed run (no warm-up) per
+    # setting; the open-plan room only with --radiosity-all.
+    runs = 1
     ambient = dict(list(AMBIENT.items())[:1]) if quick else AMBIENT
     scenes = [("office", "examples/office.toml")]
-    if not quick:
+    if RADIOSITY_ALL and not quick:
         scenes.append(("open plan, 40 luminaires", "bench/scenes/openplan.toml"))
     for label, rel_path in scenes:
         src = os.path.join(ROOT, rel_path)
@@ -238,7 +246,7 @@ def radiosity_suite(exe, procs, quick=False):
             fns = [lambda: run_illum(exe, src, procs, tmp)]
             fns += [lambda o=opts: run_radiance(oct_path, pts, nrm, procs, o)
                     for opts in ambient.values()]
-            vals, meds = alternate(fns, runs)
+            vals, meds = alternate(fns, runs, warm=False)
             ill, t_illum = vals[0], meds[0]
             ref_path = os.path.join(os.path.dirname(src), ".peer_ref_" + os.path.basename(src))
             text = open(src).read()
@@ -260,8 +268,7 @@ def radiosity_suite(exe, procs, quick=False):
                 rad, t_rad = vals[k + 1], meds[k + 1]
                 rows.append((label, f"Radiance rtrace {name}", len(pts), t_rad, *diff(rad)))
     lines = [f"Interreflection: work-plane illuminance (direct + indirect), {procs} processes/threads,"
-             f" end-to-end wall time (median of {runs} alternating runs after a warm-up); differences"
-             " against illum's converged reference", "",
+             " end-to-end wall time (one run each); differences against illum's converged reference", "",
              "| scene | program | points | time (s) | mean / max relative difference | Eavg difference |",
              "| --- | --- | ---: | ---: | --- | ---: |"]
     for r in rows:
@@ -336,10 +343,13 @@ def main():
     ap.add_argument("--out")
     ap.add_argument("--suite", choices=["direct", "radiosity", "all"], default="all")
     ap.add_argument("--runs", type=int, default=5, help="counted runs per program, after a warm-up")
-    ap.add_argument("--quick", action="store_true", help="fewer runs, office only for radiosity")
+    ap.add_argument("--quick", action="store_true", help="office and -ab 3 only for radiosity")
+    ap.add_argument("--radiosity-all", action="store_true",
+                    help="also the open-plan room in the radiosity suite (long)")
     a = ap.parse_args()
-    global RUNS
+    global RUNS, RADIOSITY_ALL
     RUNS = a.runs
+    RADIOSITY_ALL = a.radiosity_all
     bindir, lib = radiance_bin()
     os.environ["PATH"] = bindir + os.pathsep + os.environ["PATH"]
     os.environ["RAYPATH"] = "." + os.pathsep + lib

@@ -328,7 +328,7 @@ def direct_suite(a, exe):
              "| --- | --- | ---: | ---: | ---: | --- |"]
     for r in rows:
         lines.append(f"| {r['scene']} | {r['settings']} | {r['illum_pps']:,.0f} | "
-                     f"{r['radiance_pps']:,.0f} | {r['speedup']:.0f}x | {r['mean_rel']:.2e} / "
+                     f"{r['radiance_pps']:,.0f} | {r['speedup']:.3g}x | {r['mean_rel']:.2e} / "
                      f"{r['p99_rel']:.2e} / {r['max_rel']:.2e} |")
     for name, n, mx, mean in exact_rows:
         lines += ["", f"illum vs the closed form (two rectangles, Howell B-3) on {name}, {n} points:"

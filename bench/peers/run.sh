@@ -8,7 +8,7 @@
 # packages), installs the peers from pip, builds illum in release mode, and runs each
 # workload in alternation with its peer (medians of the counted runs after a warm-up). A full
 # run writes docs/benchmarks.md (the machine, the date, the commands and every table);
-# --quick (under 3 minutes: small grids, one or two runs) only prints.
+# --quick (under 3 minutes: small grids, one run, no interreflection) only prints.
 set -euo pipefail
 cd "$(dirname "$0")/../.."
 quick=0
@@ -29,14 +29,16 @@ trap 'rm -rf "$out"' EXIT
 if [ "$quick" = 1 ]; then
   n=200; runs=1; sites=50
   qflag=--quick
+  rflag="--suite direct"
 else
   n=1000; runs=5; sites=1000
   qflag=
+  rflag=
 fi
 
 commands=(
   "bench/peers/numpy_direct.py --n $n --runs $runs"
-  "bench/peers/radiance.py --n $n --runs $runs $qflag"
+  "bench/peers/radiance.py --n $n --runs $runs $rflag"
   "bench/peers/spectra.py $qflag"
   "bench/peers/solar.py --sites $sites --runs $runs"
   "bench/peers/kernel_peak.py"

@@ -102,3 +102,57 @@ fn bird_clear_sky_agrees_with_pvlib() {
     }
     assert_eq!(n, 200);
 }
+
+/// Perez (1993) all-weather skies against Radiance's gendaylit (fixture from
+/// tools/perez_reference.py): for gendaylit's ε, Δ and sun, illum's relative luminance equals
+/// the Perez formula with gendaylit's coefficients a–e, both normalised at the zenith:
+/// lv = (1 + a exp(b / cos Z)) (1 + c exp(dχ) + e cos²χ). gendaylit prints ε and Δ to 4
+/// decimals and the coefficients to 6 or 7 significant digits, hence the tolerance (the
+/// largest difference seen is 3.3e-4).
+#[test]
+fn perez_skies_agree_with_radiance_gendaylit() {
+    use illum::sun_sky::sky::{direction, Sky, SkyModel};
+    let path =
+        std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/fixtures/perez_gendaylit.csv");
+    let text = std::fs::read_to_string(path).unwrap();
+    let mut bins = std::collections::BTreeSet::new();
+    for line in text.lines().skip(1) {
+        let f: Vec<f64> = line.split(',').map(|x| x.parse().unwrap()).collect();
+        let (eps, delta) = (f[0], f[1]);
+        let sun = glam::DVec3::new(f[2], f[3], f[4]).normalize();
+        let [a, b, c, d, e] = [f[5], f[6], f[7], f[8], f[9]];
+        let zs = sun.z.acos().to_degrees();
+        let azs = sun.x.atan2(sun.y).to_degrees();
+        let sky = Sky::new(
+            SkyModel::Perez {
+                epsilon: eps,
+                delta,
+            },
+            zs,
+            azs,
+        );
+        let lv = |w: glam::DVec3| {
+            let chi = w.dot(sun).clamp(-1.0, 1.0).acos();
+            (1.0 + a * (b / w.z).exp()) * (1.0 + c * (d * chi).exp() + e * chi.cos().powi(2))
+        };
+        let lz = lv(glam::DVec3::Z);
+        for (z, az) in [
+            (10.0, 0.0),
+            (30.0, 90.0),
+            (45.0, 200.0),
+            (60.0, 300.0),
+            (75.0, 120.0),
+            (85.0, 10.0),
+        ] {
+            let w = direction(z, az);
+            let want = (lv(w) / lz).max(0.0);
+            let got = sky.relative_luminance(w);
+            assert!(
+                (got - want).abs() <= 2e-3 * want.max(0.05),
+                "ε {eps}, Δ {delta}, sun Z {zs:.2}°: at ({z}, {az}) illum {got} vs gendaylit {want}"
+            );
+        }
+        bins.insert((eps * 1000.0) as i64);
+    }
+    assert!(bins.len() >= 10);
+}

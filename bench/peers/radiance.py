@@ -214,6 +214,9 @@ def grid_size(g):
 # The base command's -lr 1 (enough for direct light) would cut every ambient path after one
 # bounce, so these set -lr 12 (later options win).
 AMBIENT = {
+    "-ab 2 -ad 1024 -as 512 -aa 0.1 -ar 256 -lr 12": ["-ab", "2", "-ad", "1024", "-as", "512", "-aa",
+                                                     "0.1", "-ar", "256", "-lw", "1e-4", "-ds", "0",
+                                                     "-lr", "12"],
     "-ab 3 -ad 1024 -as 512 -aa 0.1 -ar 256 -lr 12": ["-ab", "3", "-ad", "1024", "-as", "512", "-aa",
                                                      "0.1", "-ar", "256", "-lw", "1e-4", "-ds", "0",
                                                      "-lr", "12"],

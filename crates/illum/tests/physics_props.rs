@@ -174,7 +174,12 @@ proptest! {
             let es = b.illuminance(p, n);
             let em = c.illuminance(mv(p), rot(n));
             prop_assert!((es - k * e).abs() <= 1e-12 * (k * e).abs().max(1e-9), "{}: {es} vs {k} × {e}", a.kind());
-            prop_assert!((em - e).abs() <= 1e-9 * e.abs().max(1e-6), "{}: moved {em} vs {e}", a.kind());
+            // Rounding scales with the light's full (unclipped) contribution, not with what
+            // is left of a source setting below the receiver's horizon: the tolerance is
+            // relative to the illuminance on a plane facing the light.
+            let toward = (a.position().unwrap() - p).normalize();
+            let scale = a.illuminance(p, toward).max(e.abs()).max(1e-6);
+            prop_assert!((em - e).abs() <= 1e-9 * scale, "{}: moved {em} vs {e} (scale {scale})", a.kind());
         }
     }
 

@@ -254,9 +254,8 @@ fn empty_huge_and_garbage_files() {
     assert!(s.lights.is_empty() && !s.warnings.is_empty());
     let eo = tmp("empty.obj");
     std::fs::write(&eo, b"").unwrap();
-    assert!(illum::geometry::obj::read(&eo)
-        .map(|m| m.triangles.is_empty())
-        .unwrap_or(true));
+    let e = illum::geometry::obj::read(&eo).unwrap_err();
+    assert!(e.message.contains("no faces"), "{e}");
     // A 100 MB garbage stream: refused from its size, without reading it into memory.
     let big = tmp("garbage.bin");
     {
@@ -296,8 +295,10 @@ fn empty_huge_and_garbage_files() {
     std::fs::write(&small, &std::fs::read(&big).unwrap()[..1 << 20]).unwrap();
     assert!(illum::photometry::Luminaire::read(&small).is_err());
     let obj_text = String::from_utf8_lossy(&std::fs::read(&big).unwrap()[..1 << 20]).into_owned();
-    let e = illum::geometry::obj::parse(&obj_text, "g.obj");
-    assert!(e.as_ref().map(|m| m.triangles.is_empty()).unwrap_or(true));
+    // Unknown statements are skipped (the OBJ convention); what is left has no faces or a
+    // malformed `v`/`f` line, reported with its line.
+    let e = illum::geometry::obj::parse(&obj_text, "g.obj").unwrap_err();
+    assert!(e.message.contains("no faces") || e.line > 0, "{e}");
     let _ = std::fs::remove_file(&big);
 }
 

@@ -38,26 +38,7 @@ impl Triangle {
     /// interior or edges (Möller & Trumbore 1997); `None` when parallel or outside.
     #[inline]
     pub fn intersect(&self, o: DVec3, d: DVec3) -> Option<f64> {
-        let e1 = self.b - self.a;
-        let e2 = self.c - self.a;
-        let p = d.cross(e2);
-        let det = e1.dot(p);
-        // Parallel (or degenerate): no crossing. Relative threshold on the scale of the data.
-        if det.abs() <= 1e-14 * e1.length() * e2.length() * d.length() {
-            return None;
-        }
-        let inv = 1.0 / det;
-        let s = o - self.a;
-        let u = s.dot(p) * inv;
-        if !(0.0..=1.0).contains(&u) {
-            return None;
-        }
-        let q = s.cross(e1);
-        let v = d.dot(q) * inv;
-        if v < 0.0 || u + v > 1.0 {
-            return None;
-        }
-        Some(e2.dot(q) * inv)
+        Packed::new(self).intersect(o, d, d.length())
     }
 }
 

@@ -110,6 +110,12 @@ impl SkyLight {
         let r = ((w.z * NU as f64) as usize).min(NU - 1);
         let phi = w.x.atan2(w.y).rem_euclid(2.0 * PI);
         let c = ((phi / (2.0 * PI) * NPHI as f64) as usize).min(NPHI - 1);
+        self.cell_pdf(r, c)
+    }
+
+    /// The density (per steradian) inside cell (row `r`, column `c`): its share of the
+    /// weights over its solid angle 2π / (NU · NPHI).
+    fn cell_pdf(&self, r: usize, c: usize) -> f64 {
         self.weight[r * NPHI + c] / self.total * (NU * NPHI) as f64 / (2.0 * PI)
     }
 
@@ -153,7 +159,7 @@ impl Light for SkyLight {
         let cz = (r as f64 + t) / NU as f64;
         let phi = 2.0 * PI * (c as f64 + t2) / NPHI as f64;
         let wi = dir(cz, phi);
-        let pdf = self.weight[r * NPHI + c] / self.total * (NU * NPHI) as f64 / (2.0 * PI);
+        let pdf = self.cell_pdf(r, c);
         Some(LightSample {
             wi,
             distance: f64::INFINITY,

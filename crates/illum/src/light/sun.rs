@@ -17,6 +17,9 @@ use std::f64::consts::PI;
 pub struct SunLight {
     to_sun: DVec3,
     half_angle_rad: f64,
+    /// sin α and cos α, computed once (the grid engine asks for every point).
+    sin_a: f64,
+    cos_a: f64,
     normal_illuminance: f64,
     frame: Frame,
 }
@@ -27,9 +30,13 @@ impl SunLight {
     /// `normal_illuminance` lx (or W/m²) on a surface facing it.
     pub fn new(to_sun: DVec3, half_angle_deg: f64, normal_illuminance: f64) -> SunLight {
         let to_sun = to_sun.normalize();
+        let half_angle_rad = half_angle_deg.clamp(0.0, 89.0).to_radians();
+        let (sin_a, cos_a) = half_angle_rad.sin_cos();
         SunLight {
             to_sun,
-            half_angle_rad: half_angle_deg.clamp(0.0, 89.0).to_radians(),
+            half_angle_rad,
+            sin_a,
+            cos_a,
             normal_illuminance,
             frame: Frame::from_z_x(to_sun, to_sun.any_orthonormal_vector()),
         }
@@ -52,8 +59,7 @@ impl SunLight {
 
     /// The disk's radiance (luminance): E_n / (π sin²α), W/(m²·sr) or cd/m²; ∞ for α = 0.
     pub fn luminance(&self) -> f64 {
-        let s = self.half_angle_rad.sin();
-        self.normal_illuminance / (PI * s * s)
+        self.normal_illuminance / (PI * self.sin_a * self.sin_a)
     }
 }
 
@@ -63,7 +69,7 @@ impl Light for SunLight {
     }
     fn illuminance(&self, _p: DVec3, n: DVec3) -> f64 {
         let cos_t = self.to_sun.dot(n);
-        let (sin_a, cos_a) = self.half_angle_rad.sin_cos();
+        let (sin_a, cos_a) = (self.sin_a, self.cos_a);
         if cos_t >= sin_a {
             return self.normal_illuminance * cos_t;
         }
@@ -96,7 +102,7 @@ impl Light for SunLight {
             });
         }
         // Uniform in the cone's solid angle.
-        let cos_a = self.half_angle_rad.cos();
+        let cos_a = self.cos_a;
         let cos_t = 1.0 - u[0] * (1.0 - cos_a);
         let sin_t = (1.0 - cos_t * cos_t).max(0.0).sqrt();
         let phi = 2.0 * PI * u[1];

@@ -637,7 +637,10 @@ pub fn solve(
         patches = next;
         d3 = kept
             .into_iter()
-            .map(|d| d.or_else(|| computed.next()).unwrap_or([0.0; 3]))
+            .map(|d| {
+                d.or_else(|| computed.next())
+                    .expect("one value per new patch")
+            })
             .collect();
     }
     let direct: Vec<f64> = d3.iter().map(|d| (d[0] + d[1] + d[2]) / 3.0).collect();

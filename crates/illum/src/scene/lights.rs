@@ -93,30 +93,10 @@ fn type_keys(kind: &str) -> &'static [&'static str] {
         "sphere" => &["center", "radius"],
         "rectangle" => &["corner", "edge1", "edge2", "two_sided"],
         "polygon" => &["vertices", "two_sided"],
-        "sun" => &[
-            "azimuth_deg",
-            "elevation_deg",
-            "time",
-            "latitude_deg",
-            "longitude_deg",
-            "site_elevation_m",
-            "pressure_mbar",
-            "temperature_c",
-            "delta_t_s",
-            "half_angle_deg",
-            "solar_constant_w_m2",
-        ],
+        // With the keys that place the sun, daylight::SUN_KEYS.
+        "sun" => &["half_angle_deg", "solar_constant_w_m2"],
         "sky" => &[
             "model",
-            "azimuth_deg",
-            "elevation_deg",
-            "time",
-            "latitude_deg",
-            "longitude_deg",
-            "site_elevation_m",
-            "pressure_mbar",
-            "temperature_c",
-            "delta_t_s",
             "direct_normal_w_m2",
             "diffuse_horizontal_w_m2",
             "solar_constant_w_m2",
@@ -206,6 +186,9 @@ pub(super) fn parse_lights(
         tb.str_req("type")?;
         let mut allowed: Vec<&str> = vec!["type", "name", "spectrum"];
         allowed.extend(type_keys(&kind));
+        if kind == "sun" || kind == "sky" {
+            allowed.extend(daylight::SUN_KEYS);
+        }
         for &j in accepted(&kind) {
             allowed.push(EMISSION[j].0);
             allowed.push(EMISSION[j].1);
@@ -399,6 +382,7 @@ pub(super) fn parse_lights(
                         }
                     }
                     (None, Some(d)) => sky.with_horizontal_illuminance(d * factor_to_scene(false)?),
+                    // No normalisation given: need_emission's error says what to give.
                     (None, None) => need_emission(&e).map(|_| sky)?,
                 };
                 Arc::new(SkyLight::new(sky))

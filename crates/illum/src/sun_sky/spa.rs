@@ -336,22 +336,46 @@ impl SiteTerms {
     }
 }
 
+/// The instant's constants of §3.11: sin ξ (the sun's equatorial horizontal parallax) and
+/// sin δ, cos δ.
+#[derive(Clone, Copy, Debug)]
+struct InstantTerms {
+    sin_xi: f64,
+    sin_delta: f64,
+    cos_delta: f64,
+}
+
+impl InstantTerms {
+    fn new(g: &Geocentric) -> InstantTerms {
+        let (sin_delta, cos_delta) = g.delta_deg.to_radians().sin_cos();
+        InstantTerms {
+            sin_xi: (8.794 / (3600.0 * g.r_au)).to_radians().sin(),
+            sin_delta,
+            cos_delta,
+        }
+    }
+}
+
 /// The site's part (§3.10–3.15).
 pub fn topocentric(g: &Geocentric, site: &Site) -> SolarPosition {
-    topocentric_with(g, site, &SiteTerms::new(site))
+    topocentric_with(g, &InstantTerms::new(g), site, &SiteTerms::new(site))
 }
 
 /// §3.10–3.15 with the site's constants computed once. The sines and cosines of Δα and δ′
 /// come from the arguments of their atan2 (and those of H′ = H − Δα by the difference
 /// formulas) rather than from the angles, which saves six transcendental calls and agrees
 /// with the report's formulas to rounding.
-fn topocentric_with(g: &Geocentric, site: &Site, st: &SiteTerms) -> SolarPosition {
+fn topocentric_with(
+    g: &Geocentric,
+    it: &InstantTerms,
+    site: &Site,
+    st: &SiteTerms,
+) -> SolarPosition {
     // §3.10
     let h = limit360(g.nu_deg + site.longitude_deg - g.alpha_deg).to_radians();
     let (sh, ch) = h.sin_cos();
     // §3.11
-    let sxi = (8.794 / (3600.0 * g.r_au)).to_radians().sin();
-    let (sd, cd) = g.delta_deg.to_radians().sin_cos();
+    let (sxi, sd, cd) = (it.sin_xi, it.sin_delta, it.cos_delta);
     let num = -st.x * sxi * sh;
     let den = cd - st.x * sxi * ch;
     let d_alpha = num.atan2(den);
@@ -423,8 +447,9 @@ pub fn positions(times_unix_s: &[f64], sites: &[Site], delta_t_s: f64) -> Vec<So
         .zip(times_unix_s.par_iter())
         .for_each(|(row, &t)| {
             let g = Geocentric::at(t, delta_t_s);
+            let it = InstantTerms::new(&g);
             for ((o, s), st) in row.iter_mut().zip(sites).zip(&terms) {
-                *o = topocentric_with(&g, s, st);
+                *o = topocentric_with(&g, &it, s, st);
             }
         });
     out

@@ -1,9 +1,12 @@
 #!/usr/bin/env python3
-"""Radiance 2-phase reference runs for bench/peers/annual_radiance.py, cached on disk so that a
-slow high-setting run is made once and reused (`--reference-cache DIR` there).
+"""Radiance 2-phase reference runs for bench/peers/annual_radiance.py and
+bench/peers/annual_accuracy.py, cached on disk so that a slow high-setting run is made once
+and reused.
 
     python3 bench/peers/annual_reference.py --settings ref16k,ref32k --cache DIR
         [--scene examples/annual.toml] [--weather FILE.epw]
+    python3 bench/peers/annual_reference.py --exact --settings high --cache DIR
+        [--inputs radiometric,photometric]
 
 The sensors are the scene's own, computed here as illum does (each [[grid]] cell's centre,
 row-major with the edge-1 index fastest, facing the grid's normal; then every [[point]]), so
@@ -11,11 +14,28 @@ no illum build is needed. Per setting DIR/SETTING-N.npz holds the hourly total (
 hours, lx), its direct sun alone as the 2-phase matrices give it (the sun smeared over the
 sky patches, `gendaymtx -d` through a direct-only matrix), the wea hours, the wall time and the
 peak memory.
+
+`--exact`: the reference for annual mean illuminance, DIR/SETTING-INPUTS-N-exact.npz: the
+2-phase total with its smeared direct sun replaced by the point sun (per sensor and sunlit
+hour one `rtrace -ab 0` ray through the glass in the black room), the sun placed by
+`gendaylit -y YEAR` (the record's year: without it Radiance's solar position, `sun.c`'s
+approximate declination and equation of time, is up to 0.8° off near the equinoxes in this
+file). The daylight-coefficient matrices themselves (`rfluxmtx`, the slow part) are cached
+as DIR/dc-SETTING-N-KEY.mtx, independent of the weather. INPUTS:
+- `radiometric`: `epw2wea` (DNI, DHI in W/m²); Radiance turns them into light with Perez et
+  al. 1990's efficacies at a fixed dew point of 11 °C (precipitable water 2 cm), where illum's
+  default (`efficacy = "perez"`) uses each record's dew point;
+- `photometric`: a `.wea` of the EPW's own direct normal and diffuse horizontal illuminance
+  fields (`weather_data_file_units 3`, `gendaylit -L`): the same light as illum's
+  `efficacy = "weather"`, so that the comparison is of the light's transport alone.
 """
 import argparse
+import hashlib
 import os
+import subprocess
 import sys
 import tempfile
+import time
 import tomllib
 
 import numpy as np
@@ -45,12 +65,141 @@ def grid_sensors(scene_path):
     return np.array(pos), np.array(nrm)
 
 
+# ─── the exact-sun reference ───────────────────────────────────────────────────────────────
+
+
+def epw_records(epw):
+    """Per EPW record: (year, DN illuminance lx, DH illuminance lx); 999999 (missing) → 0."""
+    out = []
+    for line in open(epw).read().splitlines()[8:]:
+        f = line.split(",")
+        if len(f) < 20:
+            continue
+        dn, dh = float(f[17]), float(f[18])
+        out.append((int(f[0]), 0.0 if dn >= 999999 else dn, 0.0 if dh >= 999999 else dh))
+    return out
+
+
+def write_wea(epw, path, inputs, env):
+    """The .wea of `epw`: radiometric (epw2wea) or photometric (units 3, the EPW's
+    illuminance fields); returns (rows [month, day, hour, direct, diffuse], years)."""
+    subprocess.run(["epw2wea", epw, path], check=True, env=env, capture_output=True)
+    lines = open(path).read().splitlines()
+    head, rows = lines[:6], [l.split() for l in lines[6:] if l.strip()]
+    recs = epw_records(epw)
+    if len(recs) != len(rows):
+        raise SystemExit(f"{epw}: {len(recs)} records but epw2wea wrote {len(rows)} rows")
+    if inputs == "photometric":
+        head[5] = "weather_data_file_units 3"
+        rows = [r[:3] + [f"{dn:g}", f"{dh:g}"] for r, (_, dn, dh) in zip(rows, recs)]
+        open(path, "w").write("\n".join(head + [" ".join(r) for r in rows]) + "\n")
+    return rows, [y for y, _, _ in recs]
+
+
+def point_suns_dated(wea, rows, years, inputs, env):
+    """Per wea row: (unit vector to the sun, direct normal illuminance lx) or None, by
+    `gendaylit M D H -y YEAR` (-W W/m² or -L lx; -O 2 luminance × the 0.533° disc)."""
+    lat, lon, mer = ar.wea_site(wea)
+    flag = "-L" if inputs == "photometric" else "-W"
+    suns = []
+    for (m, d, h, dn, df), y in zip(rows, years):
+        if float(dn) <= 0.0:
+            suns.append(None)
+            continue
+        cmd = ["gendaylit", m, d, h, "-y", str(y), "-a", str(lat), "-o", str(lon), "-m", str(mer), flag, dn, df, "-O", "2"]
+        out = subprocess.run(cmd, capture_output=True, text=True, env=env).stdout.split("\n")
+        try:
+            i = out.index("solar source sun")
+            lum = float(next(l for l in out if l.startswith("3 ") and not l.startswith("3 0")).split()[1])
+            w = np.array([float(x) for x in out[i + 3].split()[1:4]])
+        except (ValueError, StopIteration, IndexError):
+            suns.append(None)  # below the horizon: no solar source
+            continue
+        suns.append((w, lum * ar.SUN_SOLID_ANGLE_SR))
+    return suns
+
+
+def point_sun_matrix(scene, positions, normals, suns, tmp, env):
+    """sensors × hours lx of the point suns through the glass (rtrace -ab 0, black room)."""
+    d = os.path.join(tmp, "pointsun")
+    os.makedirs(d, exist_ok=True)
+    with open(os.path.join(d, "scene.rad"), "w") as f:
+        f.write(ar.radiance_geometry(scene, black=True))
+        f.write("void glow white 0 0 4 1 1 1 0\nwhite source dome 0 0 4 0 0 1 360\n")
+    subprocess.run("oconv scene.rad > scene.oct", shell=True, check=True, env=env, cwd=d)
+    rays, where = [], []
+    for h, s in enumerate(suns):
+        if s is None:
+            continue
+        for k, (p, n) in enumerate(zip(positions, normals)):
+            c = float(np.dot(n, s[0]))
+            if c > 0.0:
+                rays.append(" ".join(f"{x:.9g}" for x in (*p, *s[0])))
+                where.append((k, h, c * s[1]))
+    open(os.path.join(d, "rays.txt"), "w").write("\n".join(rays) + "\n")
+    subprocess.run("rtrace -h -ab 0 -ov -faa scene.oct < rays.txt > vals.txt", shell=True, check=True, env=env, cwd=d, stderr=subprocess.DEVNULL)
+    vals = np.loadtxt(os.path.join(d, "vals.txt")).reshape(-1, 3)[:, 0]
+    e = np.zeros((len(positions), len(suns)))
+    for (k, h, en), v in zip(where, vals):
+        e[k, h] = en * v
+    return e
+
+
+def dc_matrix(setting, scene, positions, normals, black, cache, tmp, env):
+    """The cached rfluxmtx matrix (sensors × MF:n patches): the room (-ab of the setting) or,
+    `black`, the direct-only one (-ab 1, every opaque surface black)."""
+    s = ar.SETTINGS[setting]
+    geo = ar.radiance_geometry(scene, black=black)
+    ab = 1 if black else s["ab"]
+    pts = "".join(" ".join(f"{x:.9g}" for x in (*p, *n)) + "\n" for p, n in zip(positions, normals))
+    key = hashlib.sha1(repr((geo, pts, s["mf"], ab, s["ad"], s["lw"])).encode()).hexdigest()[:12]
+    f = os.path.join(cache, f"dc-{setting}{'-direct' if black else ''}-{len(positions)}-{key}.mtx")
+    if os.path.exists(f):
+        return f
+    d = tempfile.mkdtemp(dir=tmp)
+    open(os.path.join(d, "room.rad"), "w").write(geo)
+    open(os.path.join(d, "sky.rad"), "w").write(ar.SKY.format(mf=s["mf"]))
+    open(os.path.join(d, "sensors.pts"), "w").write(pts)
+    procs = os.cpu_count() or 1
+    t, _, cpu = ar.timed_cpu(f"rfluxmtx -n {procs} -I+ -y {len(positions)} -ab {ab} -ad {s['ad']} -lw {s['lw']} -faa < sensors.pts - sky.rad room.rad > dc.mtx", env=env, cwd=d)
+    print(f"rfluxmtx {setting} -ab {ab}: {len(positions)} sensors, {t:.0f} s wall, {cpu:.0f} s CPU -> {f}", flush=True)
+    os.replace(os.path.join(d, "dc.mtx"), f)
+    return f
+
+
+def exact_reference(setting, inputs, scene, positions, normals, weather, cache, tmp, env):
+    """The exact-sun reference (see the module doc) as a dict of sensors × hours arrays."""
+    t0 = time.perf_counter()
+    wea = os.path.join(tmp, f"{inputs}.wea")
+    rows, years = write_wea(weather, wea, inputs, env)
+    mf = ar.SETTINGS[setting]["mf"]
+    dc = dc_matrix(setting, scene, positions, normals, False, cache, tmp, env)
+    dc0 = dc_matrix(setting, scene, positions, normals, True, cache, tmp, env)
+    n = len(positions)
+    lux = "rmtxop -fa -c 47.4 119.9 11.6 -"
+    out = {}
+    for name, flags, m in (("total", "", dc), ("smeared_sun", "-d", dc0)):
+        sky = os.path.join(tmp, f"{inputs}-{name}.mtx")
+        subprocess.run(f"gendaymtx -of -m {mf} {flags} {wea} > {sky}", shell=True, check=True, env=env, stderr=subprocess.DEVNULL)
+        ill = os.path.join(tmp, f"{inputs}-{name}.ill")
+        subprocess.run(f"dctimestep {m} {sky} | {lux} > {ill}", shell=True, check=True, env=env)
+        out[name] = ar.read_matrix(ill, n)
+    suns = point_suns_dated(wea, rows, years, inputs, env)
+    out["sun"] = point_sun_matrix(scene, positions, normals, suns, tmp, env)
+    out["total_exact"] = out["total"] - out["smeared_sun"] + out["sun"]
+    out["hours"] = np.array([float(r[2]) for r in rows])
+    out["seconds"] = time.perf_counter() - t0
+    return out
+
+
 def main():
     ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
     ap.add_argument("--scene", default=os.path.join(ar.ROOT, "examples", "annual.toml"))
     ap.add_argument("--weather", default=None)
     ap.add_argument("--settings", default="ref16k,ref32k")
     ap.add_argument("--cache", required=True)
+    ap.add_argument("--exact", action="store_true", help="the exact-sun reference (module doc)")
+    ap.add_argument("--inputs", default="radiometric,photometric", help="with --exact: radiometric and/or photometric")
     a = ap.parse_args()
     weather = a.weather or ar.default_weather()
     env = ar.radiance_env()
@@ -59,6 +208,13 @@ def main():
     scene = ar.scene_with_spacing(a.scene, None, tmp)
     pos, nrm = grid_sensors(scene)
     for s in a.settings.split(","):
+        if a.exact:
+            for inputs in a.inputs.split(","):
+                r = exact_reference(s, inputs, scene, pos, nrm, weather, a.cache, tmp, env)
+                out = os.path.join(a.cache, f"{s}-{inputs}-{len(pos)}-exact.npz")
+                np.savez(out, total=r["total_exact"], sun=r["sun"], hours=r["hours"], seconds=r["seconds"], positions=pos)
+                print(f"{s} {inputs}: {r['seconds']:.1f} s -> {out}", flush=True)
+            continue
         r = ar.run_radiance(s, scene, pos, nrm, weather, tmp, env, sun=True)
         out = os.path.join(a.cache, f"{s}-{len(pos)}.npz")
         np.savez(out, total=r["total"], sun=r["sun"], hours=r["hours"], seconds=r["seconds"], rss_mib=r["rss_mib"], positions=pos)

@@ -1,0 +1,100 @@
+#!/usr/bin/env python3
+"""illum's annual mean illuminance per sensor against the cached exact-sun Radiance
+references of bench/peers/annual_reference.py --exact (issue 17's 2 % goal).
+
+    python3 bench/peers/annual_accuracy.py --cache DIR [--setting high]
+        [--illum target/release/illum] [--scene examples/annual.toml] [--weather FILE.epw]
+        [--undated]
+
+Runs `illum annual --out` on the scene without its shading keys twice: `efficacy = "perez"`
+(the default: Perez 1990 efficacies at each record's dew point) and `efficacy = "weather"`
+(the EPW's illuminance fields), and compares each grid sensor's mean over the occupied hours
+(8–18 h) with the references: radiometric inputs (Radiance's efficacies at its fixed dew
+point of 11 °C) and photometric inputs (the EPW's illuminance fields, the same light as
+`efficacy = "weather"`). `--undated`: also the radiometric reference with the point sun
+placed by `gendaylit` without the year (as annual_radiance.py did before). Prints mean / rms /
+max of the relative differences (%) and the per-row means (rows by distance from the window).
+"""
+import argparse
+import os
+import re
+import subprocess
+import sys
+import tempfile
+
+import numpy as np
+
+sys.path.insert(0, os.path.dirname(__file__))
+import annual_radiance as ar  # noqa: E402
+import annual_reference as aref  # noqa: E402
+
+
+def illum_means(exe, scene, weather, efficacy, tmp):
+    """Mean lx over the occupied hours (records 8..17 h of each day) per sensor."""
+    text = open(scene).read()
+    text = "\n".join(l for l in text.splitlines() if not l.strip().startswith("shade_"))
+    text = re.sub(r"(?m)^\[annual\]$", f'[annual]\nefficacy = "{efficacy}"', text, count=1)
+    p = os.path.join(tmp, f"scene-{efficacy}.toml")
+    open(p, "w").write(text + "\n")
+    d = os.path.join(tmp, f"out-{efficacy}")
+    subprocess.run([exe, "annual", p, "--weather", weather, "--out", d, "--force", "--quiet"], check=True, capture_output=True)
+    h = np.load(os.path.join(d, "hourly.npy")).astype(float)
+    hod = np.arange(h.shape[1]) % 24
+    return h[:, (hod >= 8) & (hod < 18)].mean(axis=1)
+
+
+def ref_means(z):
+    occ = (z["hours"] >= 8.0) & (z["hours"] < 18.0)
+    return z["total"][:, occ].mean(axis=1)
+
+
+def stats(a, r):
+    d = 100.0 * (a - r) / r
+    return f"{d.mean():+.2f} / {np.sqrt((d**2).mean()):.2f} / {np.abs(d).max():.2f}"
+
+
+def main():
+    ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
+    ap.add_argument("--scene", default=os.path.join(ar.ROOT, "examples", "annual.toml"))
+    ap.add_argument("--weather", default=None)
+    ap.add_argument("--illum", default=os.path.join(ar.ROOT, "target", "release", "illum"))
+    ap.add_argument("--cache", required=True)
+    ap.add_argument("--setting", default="high")
+    ap.add_argument("--undated", action="store_true")
+    a = ap.parse_args()
+    weather = a.weather or ar.default_weather()
+    tmp = tempfile.mkdtemp(prefix="illum-annual-acc-")
+    pos, _ = aref.grid_sensors(a.scene)
+    g = int(sum(1 for _ in pos if True)) - len(__import__("tomllib").load(open(a.scene, "rb")).get("point", []))
+    il = {e: illum_means(a.illum, a.scene, weather, e, tmp)[:g] for e in ("perez", "weather")}
+    refs = {}
+    for inputs in ("radiometric", "photometric"):
+        f = os.path.join(a.cache, f"{a.setting}-{inputs}-{len(pos)}-exact.npz")
+        if os.path.exists(f):
+            refs[inputs] = np.load(f)
+    if a.undated and "radiometric" in refs:
+        env = ar.radiance_env()
+        z = refs["radiometric"]
+        wea = os.path.join(tmp, "r.wea")
+        subprocess.run(["epw2wea", weather, wea], check=True, env=env, capture_output=True)
+        scene = ar.scene_with_spacing(a.scene, None, tmp)
+        _, nrm = aref.grid_sensors(scene)
+        undated, _ = ar.radiance_point_sun(scene, pos, nrm, wea, tmp, env)
+        refs["radiometric, undated sun"] = {"total": z["total"] - z["sun"] + undated, "hours": z["hours"]}
+    print(f"{g} grid sensors; reference {a.setting} (MF:4 2-phase, exact point sun). illum − reference, % of the reference: mean / rms / max\n")
+    print("| illum efficacy | reference inputs | mean / rms / max % |\n|---|---|---|")
+    means = {k: ref_means(z)[:g] for k, z in refs.items()}
+    for e, m in il.items():
+        for k, r in means.items():
+            print(f"| {e} | {k} | {stats(m, r)} |")
+    ys = np.round(pos[:g, 1], 6)
+    print("\nPer row (mean over the row's sensors), illum − reference %:\n")
+    cols = [(e, k) for e in il for k in means]
+    print("| y (m) | " + " | ".join(f"{e} vs {k}" for e, k in cols) + " |\n|---|" + "---|" * len(cols))
+    for y in sorted(set(ys)):
+        m = ys == y
+        print(f"| {y:.2f} | " + " | ".join(f"{100 * (il[e][m].mean() / means[k][m].mean() - 1):+.2f}" for e, k in cols) + " |")
+
+
+if __name__ == "__main__":
+    main()

@@ -278,19 +278,21 @@ def wea_site(wea):
     return float(head["latitude"]), float(head["longitude"]), float(head["time_zone"])
 
 
-def point_suns(wea, env):
+def point_suns(wea, env, years=None):
     """Per wea record: (unit direction to the sun, direct normal illuminance lx) or None, by
     Radiance's `gendaylit -W DNI DHI -O 2` (its solar position and Perez 1990 efficacy; the
-    sun's luminance × the 0.533° disc's solid angle)."""
+    sun's luminance × the 0.533° disc's solid angle). `years`: each record's year, passed as
+    `-y` (without it gendaylit's solar position is up to 0.8° off near the equinoxes)."""
     lat, lon, mer = wea_site(wea)
     rows = [l.split() for l in open(wea).read().splitlines()[6:] if l.strip()]
     suns = []
-    for m, d, h, dn, df in rows:
+    for k, (m, d, h, dn, df) in enumerate(rows):
         if float(dn) <= 0.0:
             suns.append(None)
             continue
+        year = ["-y", str(years[k])] if years else []
         out = subprocess.run(
-            ["gendaylit", m, d, h, "-a", str(lat), "-o", str(lon), "-m", str(mer), "-W", dn, df, "-O", "2"],
+            ["gendaylit", m, d, h, *year, "-a", str(lat), "-o", str(lon), "-m", str(mer), "-W", dn, df, "-O", "2"],
             capture_output=True, text=True, env=env,
         ).stdout.split("\n")
         try:
@@ -304,14 +306,14 @@ def point_suns(wea, env):
     return suns
 
 
-def radiance_point_sun(scene, positions, normals, wea, tmp, env):
+def radiance_point_sun(scene, positions, normals, wea, tmp, env, years=None):
     """The LM-83 direct sun (no interreflection, the sun as a point) by Radiance: per sensor
     and sunlit hour one `rtrace -ab 0` ray towards the sun in the room with every opaque
     surface black and a glow sky of radiance 1 (so the ray returns the transmittance of the
     glass it crosses, Radiance `glass` τ(θ)); E = E_n cos θ × that. Returns
     (sensors × hours lx, seconds)."""
     t0 = time.perf_counter()
-    suns = point_suns(wea, env)
+    suns = point_suns(wea, env, years)
     d = os.path.join(tmp, "pointsun")
     os.makedirs(d, exist_ok=True)
     with open(os.path.join(d, "scene.rad"), "w") as f:
@@ -432,7 +434,10 @@ def bench(a, weather, env, tmp):
         rad[s]["metrics"] = radiance_metrics(rad[s], base["grid_sizes"])
     wea = os.path.join(tmp, "point-sun.wea")
     subprocess.run(f"epw2wea {weather} {wea}", shell=True, check=True, env=env, capture_output=True)
-    sun, sun_t = radiance_point_sun(scene, base["positions"], base["normals"], wea, tmp, env)
+    from annual_reference import epw_records
+
+    years = [y for y, _, _ in epw_records(weather)]
+    sun, sun_t = radiance_point_sun(scene, base["positions"], base["normals"], wea, tmp, env, years)
     ase_ref = point_sun_ase({"sun": sun, "hours": wea_hours(wea)}, base["grid_sizes"])
     out += [f"{n} sensors; illum via {base['how']}. ASE reference: Radiance point sun (gendaylit position and DNI, one rtrace -ab 0 ray per sensor and hour through the glass; {sun_t:.1f} s): ASE {ase_ref[0]:.1f} %.", ""]
     ref_name = a.reference or ("high" if "high" in rad else next(iter(rad)))

@@ -43,6 +43,10 @@ import numpy as np
 sys.path.insert(0, os.path.dirname(__file__))
 import annual_radiance as ar  # noqa: E402
 
+# The high setting at twice the samples: the reference's own noise (per-sensor annual means
+# of -ad 65536 and 131072 differ by about 1 % rms in this room) shown and halved.
+ar.SETTINGS.setdefault("high128k", {"mf": 4, "ab": 7, "ad": 131072, "lw": 1e-6})
+
 
 def grid_sensors(scene_path):
     """(positions, normals) of the scene's grids (cell centres) and points, in illum's order."""

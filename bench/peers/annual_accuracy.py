@@ -21,6 +21,7 @@ import re
 import subprocess
 import sys
 import tempfile
+import tomllib
 
 import numpy as np
 
@@ -50,7 +51,7 @@ def ref_means(z):
 
 def stats(a, r):
     d = 100.0 * (a - r) / r
-    return f"{d.mean():+.2f} / {np.sqrt((d**2).mean()):.2f} / {np.abs(d).max():.2f}"
+    return f"{d.mean():+.2f} / {np.sqrt((d**2).mean()):.2f} / {np.abs(d).max():.2f} | {(np.abs(d) > 2.0).sum()}"
 
 
 def main():
@@ -59,19 +60,20 @@ def main():
     ap.add_argument("--weather", default=None)
     ap.add_argument("--illum", default=os.path.join(ar.ROOT, "target", "release", "illum"))
     ap.add_argument("--cache", required=True)
-    ap.add_argument("--setting", default="high")
+    ap.add_argument("--setting", default="high", help="reference setting(s), comma-separated: their exact runs are averaged")
     ap.add_argument("--undated", action="store_true")
     a = ap.parse_args()
     weather = a.weather or ar.default_weather()
     tmp = tempfile.mkdtemp(prefix="illum-annual-acc-")
     pos, _ = aref.grid_sensors(a.scene)
-    g = int(sum(1 for _ in pos if True)) - len(__import__("tomllib").load(open(a.scene, "rb")).get("point", []))
+    g = len(pos) - len(tomllib.load(open(a.scene, "rb")).get("point", []))  # grid sensors
     il = {e: illum_means(a.illum, a.scene, weather, e, tmp)[:g] for e in ("perez", "weather")}
     refs = {}
     for inputs in ("radiometric", "photometric"):
-        f = os.path.join(a.cache, f"{a.setting}-{inputs}-{len(pos)}-exact.npz")
-        if os.path.exists(f):
-            refs[inputs] = np.load(f)
+        fs = [os.path.join(a.cache, f"{s}-{inputs}-{len(pos)}-exact.npz") for s in a.setting.split(",")]
+        if all(os.path.exists(f) for f in fs):
+            zs = [np.load(f) for f in fs]
+            refs[inputs] = {"total": sum(z["total"] for z in zs) / len(zs), "sun": zs[0]["sun"], "hours": zs[0]["hours"]}
     if a.undated and "radiometric" in refs:
         env = ar.radiance_env()
         z = refs["radiometric"]
@@ -82,7 +84,7 @@ def main():
         undated, _ = ar.radiance_point_sun(scene, pos, nrm, wea, tmp, env)
         refs["radiometric, undated sun"] = {"total": z["total"] - z["sun"] + undated, "hours": z["hours"]}
     print(f"{g} grid sensors; reference {a.setting} (MF:4 2-phase, exact point sun). illum − reference, % of the reference: mean / rms / max\n")
-    print("| illum efficacy | reference inputs | mean / rms / max % |\n|---|---|---|")
+    print("| illum efficacy | reference inputs | mean / rms / max % | sensors beyond 2 % |\n|---|---|---|---|")
     means = {k: ref_means(z)[:g] for k, z in refs.items()}
     for e, m in il.items():
         for k, r in means.items():

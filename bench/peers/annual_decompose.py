@@ -134,22 +134,21 @@ def parts_radiance(scene_path, pos, nrm, sub, wea, tmp, env, cache, a):
         p = os.path.join(tmp, f"{name}.mtx")
         subprocess.run(f"gendaymtx -m 4 {flags} {wea} > {p}", shell=True, check=True, env=env, stderr=subprocess.DEVNULL)
         skies[name] = p
-    direct = rad_products("direct", scene_path, pos, nrm, skies, True, 1, a.ad_direct, a.lw, tmp, env, cache)
-    full = rad_products("full", scene_path, pos[sub], nrm[sub], skies, False, a.ab, a.ad, a.lw, tmp, env, cache)
+    w = key(open(wea).read())  # the cached products belong to this weather
+    direct = rad_products(f"direct-{w}", scene_path, pos, nrm, skies, True, 1, a.ad_direct, a.lw, tmp, env, cache)
+    full = rad_products(f"full-{w}", scene_path, pos[sub], nrm[sub], skies, False, a.ab, a.ad, a.lw, tmp, env, cache)
     sun, _ = ar.radiance_point_sun(scene_path, pos, nrm, wea, tmp, env)
     return direct, full, sun
 
 
-def table(rows, pos, sub, parts, hours_sel):
+def table(rows, pos, parts, hours_sel):
     out = ["| sensor (x, y, z) m | part | illum lx | Radiance lx | diff % |", "|---|---|---|---|---|"]
     for k in rows:
         for name, (il, ra) in parts.items():
-            if ra is None:
-                continue
             i, r = il[k], ra[k]
             im = i.mean() if hours_sel is None else i[hours_sel]
             rm = r.mean() if hours_sel is None else r[hours_sel]
-            dd = "—" if abs(rm) < 1e-9 else f"{100 * (im - rm) / rm:+.2f}"
+            dd = "—" if not abs(rm) > 1e-9 else f"{100 * (im - rm) / rm:+.2f}"
             out.append(f"| {pos[k][0]:.2f}, {pos[k][1]:.2f}, {pos[k][2]:.2f} | {name} | {im:.1f} | {rm:.1f} | {dd} |")
     return "\n".join(out)
 
@@ -198,19 +197,17 @@ def main():
         "(a) direct sky": (Tbn - D, r_dsky),
         "(b) direct sun": (D, sun),
         "(c) interreflected (sky + ground + sun)": (T - Tb, r_inter),
-        "(c1) interreflected sun": (None, ir["sun"]),
         "(d) ground, direct": (Tb - Tbn, r_dground),
         "(d) ground, interreflected": ((T - Tn) - (Tb - Tbn), r_iground),
         "total": (T, r_total),
     }
-    parts = {k: v for k, v in parts.items() if v[0] is not None} | {"(c1) Radiance interreflected sun (smeared)": (ir["sun"], ir["sun"])}
     dni, dhi = rows[:, 3], rows[:, 4]
     overcast = int(np.argmax(np.where(dni < 1.0, dhi, -1)))
     clear = int(np.argmax(np.where(rows[:, 2] == 12.5, dni, -1)))
     print(f"{len(pos)} sensors ({ngrid} grid, points incl. 2 outdoor); full Radiance matrix on {len(sub)} (grid column {a.column} and the points); {rows.shape[0]} occupied hours.")
     for title, sel in (("Mean over the occupied hours", None), (f"Overcast hour {rows[overcast][:3].tolist()} DNI {dni[overcast]:.0f} DHI {dhi[overcast]:.0f} W/m²", overcast), (f"Clear hour {rows[clear][:3].tolist()} DNI {dni[clear]:.0f} DHI {dhi[clear]:.0f} W/m²", clear)):
         print(f"\n## {title}\n")
-        print(table(sub + [len(pos) - 2, len(pos) - 1], pos, sub, parts, sel))
+        print(table(sub + [len(pos) - 2, len(pos) - 1], pos, parts, sel))
     # Per grid row: the direct sky over the whole row (every sensor has the direct matrix).
     print("\n## Direct sky per grid row (mean over the row's sensors and the occupied hours)\n")
     print("| y m | illum lx | Radiance lx | diff % |\n|---|---|---|---|")
@@ -218,7 +215,6 @@ def main():
         ks = list(range(j * n1, (j + 1) * n1))
         i, r = (Tbn - D)[ks].mean(), r_dsky[ks].mean()
         print(f"| {pos[ks[0]][1]:.2f} | {i:.1f} | {r:.1f} | {100 * (i - r) / r:+.2f} |")
-    np.savez(os.path.join(tmp, "parts.npz"), **{k.split()[0] + str(i): v[0] for i, (k, v) in enumerate(parts.items())})
     print(f"\n(temporary files in {tmp})")
 
 

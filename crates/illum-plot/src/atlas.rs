@@ -415,9 +415,9 @@ pub fn surfaces_svg(
     let height = at.iter().map(|a| a.1 + a.2).fold(0.0, f64::max).max(260.0) + gap + 40.0;
     let m = mapping(scale, &tiles);
     let mut svg = Svg::new(width, height);
-    svg.bold_text(width / 2.0, 28.0, title, 14.0, Anchor::Middle);
+    svg.bold_text(width / 2.0, 28.0, title, 18.0, Anchor::Middle);
     for ((t, b), &(ox, oy, h)) in tiles.iter().zip(&bounds).zip(&at) {
-        svg.text(ox, oy - 5.0, &t.label, 11.0, Anchor::Start, "#222");
+        svg.text(ox, oy - 6.0, &t.label, 15.0, Anchor::Start, "#222");
         let w = (b.1 .0 - b.0 .0) * px_per_m;
         // Two pixels per drawing unit, for a crisp picture.
         let size = (
@@ -431,7 +431,7 @@ pub fn surfaces_svg(
     let lx = width - margin - 70.0;
     colour_legend_labelled(&mut svg, lx, 70.0, lh, &m.ticks, 1.0, unit);
     if !m.note.is_empty() {
-        svg.text(lx, 70.0 + lh + 24.0, m.note, 10.0, Anchor::Start, "#555");
+        svg.text(lx, 70.0 + lh + 26.0, m.note, 13.0, Anchor::Start, "#555");
     }
     Ok(svg.finish())
 }

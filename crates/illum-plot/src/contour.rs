@@ -4,6 +4,7 @@
 pub use crate::atlas::{surfaces_svg, SurfaceScale};
 use crate::chart::PALETTE;
 use crate::colormap::{encode_rgb_png, viridis, viridis_hex};
+pub use crate::rooms::{PlanRoom, PlanTask};
 use crate::smooth::{lattice, march, Lattice};
 pub use crate::smooth::{levels_for, rotate_quarter, Axis, DF_LEVELS_PERCENT};
 use crate::svg::{Anchor, Svg};
@@ -33,6 +34,11 @@ pub struct Field<'a> {
     /// cell, no isolines over it, and not in the colour scale or the levels' range. `None`:
     /// every point is kept.
     pub mask: Option<&'a [bool]>,
+    /// Rooms drawn on the plan (floor outline, openings); the plot area grows to hold their
+    /// floors. Empty: the plot area is the grid.
+    pub rooms: &'a [PlanRoom],
+    /// Task areas drawn on the plan, with their bands.
+    pub tasks: &'a [PlanTask],
 }
 
 impl<'a> Field<'a> {
@@ -48,6 +54,8 @@ impl<'a> Field<'a> {
             axes: [Axis::edge(1), Axis::edge(2)],
             levels: None,
             mask: None,
+            rooms: &[],
+            tasks: &[],
         }
     }
 
@@ -184,104 +192,136 @@ pub struct PlanMarker {
 /// taller (a 0.1 × 100 m grid made a 1.6-million-pixel-high picture: 20 GB to render).
 const MAX_PLOT_HEIGHT: f64 = 1600.0;
 
-fn plan_layout(f: &Field, width: f64) -> (f64, f64, f64, f64, f64) {
-    let (left, top, right, bottom) = (70.0, 70.0, 40.0, 90.0);
-    let scale = ((width - left - right) / f.len1).min(MAX_PLOT_HEIGHT / f.len2);
-    let plot_h = f.len2 * scale;
-    (left, top, scale, plot_h, top + plot_h + bottom)
+/// Font sizes of the plans, px (at the SVG's nominal 900 px width; a report prints it
+/// about 190 mm wide, so 14 px reads as about 8.5 pt).
+const TITLE_PX: f64 = 17.0;
+const TICK_PX: f64 = 14.0;
+const NAME_PX: f64 = 15.0;
+const NOTE_PX: f64 = 13.0;
+
+/// Where a plan's plot area lies: the view (u0, v0)–(u1, v1) in m drawn from (`left`,
+/// `top`) px at `scale` px per m.
+#[derive(Clone, Copy, Debug)]
+struct Layout {
+    left: f64,
+    top: f64,
+    scale: f64,
+    view: [f64; 4],
+    plot_w: f64,
+    plot_h: f64,
+    /// The picture's height, px.
+    height: f64,
 }
 
-/// Draws a scale bar (a round length about a quarter of edge 1) at the bottom left; returns
-/// its baseline.
-fn scale_bar(svg: &mut Svg, f: &Field, left: f64, height: f64, scale: f64) -> f64 {
-    let bar = nice_ticks(0.0, f.len1 / 4.0, 2)
-        .get(1)
-        .copied()
-        .unwrap_or(1.0);
-    let by = height.max(260.0) - 26.0;
-    svg.rect(left, by - 6.0, bar * scale, 6.0, "#333", None, 0.0);
+impl Layout {
+    fn x(&self, u: f64) -> f64 {
+        self.left + (u - self.view[0]) * self.scale
+    }
+    fn y(&self, v: f64) -> f64 {
+        self.top + self.plot_h - (v - self.view[1]) * self.scale
+    }
+    /// The baseline of the first line below the axes.
+    fn below(&self) -> f64 {
+        self.top + self.plot_h + 66.0
+    }
+}
+
+fn plan_layout(f: &Field, width: f64) -> Layout {
+    let (left, top, right, bottom) = (84.0, 70.0, 40.0, 140.0);
+    let view = crate::rooms::view(f.rooms, f.len1, f.len2);
+    let (w, h) = (view[2] - view[0], view[3] - view[1]);
+    let scale = ((width - left - right) / w).min(MAX_PLOT_HEIGHT / h);
+    let plot_h = h * scale;
+    Layout {
+        left,
+        top,
+        scale,
+        view,
+        plot_w: w * scale,
+        plot_h,
+        height: (top + plot_h + bottom).max(300.0),
+    }
+}
+
+/// Draws a scale bar (a round length about a quarter of the view's width) below the axes at
+/// the left; returns the baseline below it for the notes.
+fn scale_bar(svg: &mut Svg, l: &Layout) -> f64 {
+    let w = l.view[2] - l.view[0];
+    let bar = nice_ticks(0.0, w / 4.0, 2).get(1).copied().unwrap_or(1.0);
+    let by = l.below();
+    svg.rect(l.left, by - 7.0, bar * l.scale, 7.0, "#333", None, 0.0);
     svg.text(
-        left + bar * scale + 8.0,
+        l.left + bar * l.scale + 8.0,
         by,
         &format!("{} m", label(bar, bar)),
-        11.0,
+        TICK_PX,
         Anchor::Start,
         "#333",
     );
-    by
+    by + 24.0
 }
 
-/// Ticks and names of a plan's axes in scene coordinates, below and left of the plot area
-/// whose corner (u = 0, v = 0) is at (x(0), y(0)).
-fn plan_axes(svg: &mut Svg, f: &Field, x: &dyn Fn(f64) -> f64, y: &dyn Fn(f64) -> f64) {
-    let [a1, a2] = &f.axes;
-    let t1 = a1.ticks(f.len1, 8);
-    let s1 = if t1.len() > 1 {
-        (t1[1].1 - t1[0].1).abs()
-    } else {
-        1.0
-    };
-    for &(u, t) in &t1 {
-        svg.line(x(u), y(0.0), x(u), y(0.0) + 5.0, "#333", 1.0);
-        svg.text(
-            x(u),
-            y(0.0) + 18.0,
-            &label(t, s1),
-            11.0,
-            Anchor::Middle,
-            "#333",
-        );
+/// The legend lines under a plan, from `y` down.
+fn notes(svg: &mut Svg, l: &Layout, y: f64, lines: &[String]) {
+    for (k, t) in lines.iter().filter(|t| !t.is_empty()).enumerate() {
+        svg.text(l.left, y + 19.0 * k as f64, t, NOTE_PX, Anchor::Start, "#444");
     }
-    let t2 = a2.ticks(f.len2, 6);
-    let s2 = if t2.len() > 1 {
-        (t2[1].1 - t2[0].1).abs()
-    } else {
-        1.0
+}
+
+/// Ticks and names of a plan's axes in scene coordinates, below and left of the plot area.
+fn plan_axes(svg: &mut Svg, f: &Field, l: &Layout) {
+    let [a1, a2] = &f.axes;
+    let [u0, v0, u1, v1] = l.view;
+    let step = |t: &[(f64, f64)]| {
+        if t.len() > 1 {
+            (t[1].1 - t[0].1).abs()
+        } else {
+            1.0
+        }
     };
+    let (yb, xl) = (l.y(v0), l.x(u0));
+    let t1 = a1.ticks_between(u0, u1, 8);
+    let s1 = step(&t1);
+    for &(u, t) in &t1 {
+        svg.line(l.x(u), yb, l.x(u), yb + 5.0, "#333", 1.0);
+        svg.text(l.x(u), yb + 21.0, &label(t, s1), TICK_PX, Anchor::Middle, "#333");
+    }
+    let t2 = a2.ticks_between(v0, v1, 6);
+    let s2 = step(&t2);
     for &(v, t) in &t2 {
-        svg.line(x(0.0) - 5.0, y(v), x(0.0), y(v), "#333", 1.0);
-        svg.text(
-            x(0.0) - 8.0,
-            y(v) + 4.0,
-            &label(t, s2),
-            11.0,
-            Anchor::End,
-            "#333",
-        );
+        svg.line(xl - 5.0, l.y(v), xl, l.y(v), "#333", 1.0);
+        svg.text(xl - 8.0, l.y(v) + 5.0, &label(t, s2), TICK_PX, Anchor::End, "#333");
     }
     let name = |a: &Axis| format!("{} (m)", a.name);
-    svg.text(
-        x(f.len1 / 2.0),
-        y(0.0) + 36.0,
-        &name(a1),
-        12.0,
-        Anchor::Middle,
-        "#222",
-    );
-    svg.vertical_text(22.0, y(f.len2 / 2.0), &name(a2), 12.0);
+    let mid = 0.5 * (u0 + u1);
+    svg.text(l.x(mid), yb + 42.0, &name(a1), NAME_PX, Anchor::Middle, "#222");
+    svg.vertical_text(22.0, l.y(0.5 * (v0 + v1)), &name(a2), NAME_PX);
 }
 
 /// Opens a group clipped to the plot area (closed by `</g>`): lines, outlines and markers
 /// never spill over the axes.
-fn clip_to(svg: &mut Svg, id: &str, x0: f64, y0: f64, w: f64, h: f64) {
+fn clip_to(svg: &mut Svg, id: &str, l: &Layout) {
     svg.raw(&format!(
-        r#"<clipPath id="{id}"><rect x="{x0}" y="{y0}" width="{w}" height="{h}"/></clipPath><g clip-path="url(#{id})">"#
+        r#"<clipPath id="{id}"><rect x="{}" y="{}" width="{}" height="{}"/></clipPath><g clip-path="url(#{id})">"#,
+        l.left, l.top, l.plot_w, l.plot_h
     ));
 }
 
-/// Surface outlines and light markers in (u, v), drawn in `colour`.
+/// Surface outlines and light markers in (u, v), drawn in `colour`; then the field's rooms
+/// and tasks.
 fn overlay(
     svg: &mut Svg,
-    markers: &[PlanMarker],
-    outlines: &[Vec<(f64, f64)>],
-    x: &dyn Fn(f64) -> f64,
-    y: &dyn Fn(f64) -> f64,
-    colour: &str,
+    f: &Field,
+    (markers, outlines): (&[PlanMarker], &[Vec<(f64, f64)>]),
+    l: &Layout,
+    (id, colour): (&str, &str),
 ) {
+    let (x, y) = (|u| l.x(u), |v| l.y(v));
     for o in outlines {
         let pts: Vec<(f64, f64)> = o.iter().map(|&(u, v)| (x(u), y(v))).collect();
         svg.polygon(&pts, "none", Some(colour), 1.2);
     }
+    crate::rooms::draw(svg, id, f.rooms, f.tasks, &|(u, v)| (x(u), y(v)));
     for m in markers {
         let (px, py) = (x(m.u), y(m.v));
         if m.line.len() >= 2 {
@@ -303,6 +343,13 @@ fn overlay(
     }
 }
 
+/// The plot area's ground: white, the grid's rectangle framed when the view is larger.
+fn plot_ground(svg: &mut Svg, f: &Field, l: &Layout, fill: &str) {
+    svg.rect(l.left, l.top, l.plot_w, l.plot_h, "#ffffff", None, 0.0);
+    let (gx, gy) = (l.x(0.0), l.y(f.len2));
+    svg.rect(gx, gy, f.len1 * l.scale, f.len2 * l.scale, fill, None, 0.0);
+}
+
 /// The larger side of the box around `pts`.
 pub(crate) fn extent(pts: &[(f64, f64)]) -> f64 {
     let span = |f: fn(&(f64, f64)) -> f64| {
@@ -318,7 +365,8 @@ pub(crate) fn extent(pts: &[(f64, f64)]) -> f64 {
 }
 
 /// The isolux plan of a grid: labelled contours (smooth, out to the border) at levels chosen
-/// for the range, markers, outlines, axes in scene coordinates, scale bar, title.
+/// for the range, markers, outlines, the field's rooms and tasks, axes in scene
+/// coordinates, scale bar, title.
 pub fn isolux_svg(
     f: &Field,
     title: &str,
@@ -330,28 +378,18 @@ pub fn isolux_svg(
         return Err(PlotError::Empty("no values".into()));
     }
     let width = 900.0;
-    let (left, top, scale, plot_h, height) = plan_layout(f, width);
-    let mut svg = Svg::new(width, height.max(260.0));
-    let x = |u: f64| left + u * scale;
-    let y = |v: f64| top + plot_h - v * scale;
-    svg.bold_text(width / 2.0, 28.0, title, 14.0, Anchor::Middle);
-    svg.rect(
-        x(0.0),
-        y(f.len2),
-        f.len1 * scale,
-        plot_h,
-        "#fafafa",
-        Some("#333"),
-        1.2,
-    );
-    plan_axes(&mut svg, f, &x, &y);
+    let l = plan_layout(f, width);
+    let mut svg = Svg::new(width, l.height);
+    svg.bold_text(width / 2.0, 30.0, title, TITLE_PX, Anchor::Middle);
+    plot_ground(&mut svg, f, &l, "#fafafa");
+    plan_axes(&mut svg, f, &l);
     let levels = f.levels();
     let step = levels
         .windows(2)
         .map(|w| w[1] - w[0])
         .fold(f64::INFINITY, f64::min);
     let step = if step.is_finite() { step } else { 1.0 };
-    clip_to(&mut svg, "plan", x(0.0), y(f.len2), f.len1 * scale, plot_h);
+    clip_to(&mut svg, "plan", &l);
     let lattice = f.lattice();
     let mut labels = Vec::new();
     for (k, &lv) in levels.iter().enumerate() {
@@ -365,48 +403,51 @@ pub fn isolux_svg(
             .into_iter()
             .flat_map(|l| f.unmasked_runs(l))
         {
-            let pts: Vec<(f64, f64)> = line.iter().map(|&(u, v)| (x(u), y(v))).collect();
-            svg.polyline(&pts, &colour, 1.6);
+            let pts: Vec<(f64, f64)> = line.iter().map(|&(u, v)| (l.x(u), l.y(v))).collect();
+            svg.polyline(&pts, &colour, 1.8);
             if line.len() >= 6 {
                 let mid = line[line.len() / 2];
-                labels.push((x(mid.0), y(mid.1), label(lv, step).to_string()));
+                labels.push((l.x(mid.0), l.y(mid.1), label(lv, step).to_string()));
             }
         }
     }
-    overlay(&mut svg, markers, outlines, &x, &y, "#555");
-    // Labels on a white halo, one per polyline, skipping overlaps.
-    let mut placed: Vec<(f64, f64)> = Vec::new();
-    let inside = |lx: f64, ly: f64| {
-        lx > x(0.0) + 20.0 && lx < x(f.len1) - 20.0 && ly > y(f.len2) + 12.0 && ly < y(0.0) - 6.0
-    };
-    for (lx, ly, t) in labels {
-        let crowded = placed
-            .iter()
-            .any(|&(a, b)| (a - lx).abs() < 40.0 && (b - ly).abs() < 14.0);
-        if crowded || !inside(lx, ly) {
-            continue;
-        }
-        placed.push((lx, ly));
-        let w = 7.0 * t.chars().count() as f64 + 6.0;
-        svg.rect(lx - w / 2.0, ly - 10.0, w, 14.0, "#ffffff", None, 0.0);
-        svg.text(lx, ly + 1.0, &t, 11.0, Anchor::Middle, "#111");
-    }
+    overlay(&mut svg, f, (markers, outlines), &l, ("plan", "#555"));
+    isoline_labels(&mut svg, f, &l, labels);
     svg.raw("</g>");
-    let by = scale_bar(&mut svg, f, left, height, scale);
-    let note = if outlines.is_empty() {
+    svg.rect(l.left, l.top, l.plot_w, l.plot_h, "none", Some("#333"), 1.2);
+    let by = scale_bar(&mut svg, &l);
+    let surfaces = if outlines.is_empty() {
         ""
     } else {
         "; grey outlines: surfaces"
     };
-    svg.text(
-        width - 40.0,
-        by,
-        &format!("isolines in {unit}; lights: outlines of luminous areas, ⊕ point-like{note}"),
-        11.0,
-        Anchor::End,
-        "#555",
-    );
+    let lines = [
+        format!("isolines in {unit}; lights: outlines of luminous areas, ⊕ point-like{surfaces}"),
+        crate::rooms::legend(f.rooms, f.tasks),
+    ];
+    notes(&mut svg, &l, by, &lines);
     Ok(svg.finish())
+}
+
+/// The isolines' labels on a white halo, one per polyline, skipping overlaps and those too
+/// near the grid's border.
+fn isoline_labels(svg: &mut Svg, f: &Field, l: &Layout, labels: Vec<(f64, f64, String)>) {
+    let mut placed: Vec<(f64, f64)> = Vec::new();
+    let inside = |lx: f64, ly: f64| {
+        lx > l.x(0.0) + 22.0 && lx < l.x(f.len1) - 22.0 && ly > l.y(f.len2) + 14.0 && ly < l.y(0.0) - 6.0
+    };
+    for (lx, ly, t) in labels {
+        let crowded = placed
+            .iter()
+            .any(|&(a, b)| (a - lx).abs() < 48.0 && (b - ly).abs() < 17.0);
+        if crowded || !inside(lx, ly) {
+            continue;
+        }
+        placed.push((lx, ly));
+        let w = 8.5 * t.chars().count() as f64 + 6.0;
+        svg.rect(lx - w / 2.0, ly - 12.0, w, 17.0, "#ffffff", None, 0.0);
+        svg.text(lx, ly + 1.0, &t, 13.0, Anchor::Middle, "#111");
+    }
 }
 
 /// The colour scale (viridis, 0 to `top_value`) as a vertical bar at (lx, top) of height
@@ -459,9 +500,9 @@ pub(crate) fn colour_legend_labelled(
     for (t, text) in ticks {
         let yy = top + h * (1.0 - t / top_value);
         svg.line(lx + lw, yy, lx + lw + 4.0, yy, "#333", 1.0);
-        svg.text(lx + lw + 7.0, yy + 4.0, text, 11.0, Anchor::Start, "#333");
+        svg.text(lx + lw + 7.0, yy + 5.0, text, TICK_PX, Anchor::Start, "#333");
     }
-    svg.text(lx, top - 10.0, unit, 12.0, Anchor::Start, "#222");
+    svg.text(lx, top - 12.0, unit, NAME_PX, Anchor::Start, "#222");
 }
 
 /// The colour scale's ticks and top for values up to `hi`.
@@ -489,8 +530,8 @@ pub fn false_colour_svg(
         return Err(PlotError::Empty("no values".into()));
     }
     let width = 900.0;
-    let (left, top, scale, plot_h, height) = plan_layout(f, width - 90.0);
-    let mut svg = Svg::new(width, height.max(260.0));
+    let l = plan_layout(f, width - 90.0);
+    let mut svg = Svg::new(width, l.height);
     let hi = f.kept().fold(0.0, f64::max);
     let (ticks, top_value) = legend_scale(hi);
     // Image: row 0 at the top = highest v.
@@ -505,18 +546,28 @@ pub fn false_colour_svg(
         }
     }
     let png = encode_rgb_png(f.n1 as u32, f.n2 as u32, &rgb)?;
-    let x = |u: f64| left + u * scale;
-    let y = |v: f64| top + plot_h - v * scale;
-    svg.bold_text(width / 2.0, 28.0, title, 14.0, Anchor::Middle);
-    svg.png_image(left, top, f.len1 * scale, plot_h, &png);
-    svg.rect(left, top, f.len1 * scale, plot_h, "none", Some("#333"), 1.0);
-    plan_axes(&mut svg, f, &x, &y);
-    clip_to(&mut svg, "false-colour", left, top, f.len1 * scale, plot_h);
-    overlay(&mut svg, markers, outlines, &x, &y, "#ffffff");
+    svg.bold_text(width / 2.0, 30.0, title, TITLE_PX, Anchor::Middle);
+    plot_ground(&mut svg, f, &l, "#ffffff");
+    let (gw, gh) = (f.len1 * l.scale, f.len2 * l.scale);
+    svg.png_image(l.x(0.0), l.y(f.len2), gw, gh, &png);
+    plan_axes(&mut svg, f, &l);
+    clip_to(&mut svg, "false-colour", &l);
+    overlay(&mut svg, f, (markers, outlines), &l, ("false-colour", "#ffffff"));
     svg.raw("</g>");
-    let lx = left + f.len1 * scale + 30.0;
-    colour_legend(&mut svg, lx, top, plot_h, &ticks, top_value, unit);
-    scale_bar(&mut svg, f, left, height, scale);
+    svg.rect(l.left, l.top, l.plot_w, l.plot_h, "none", Some("#333"), 1.0);
+    let lx = l.left + l.plot_w + 30.0;
+    colour_legend(&mut svg, lx, l.top, l.plot_h, &ticks, top_value, unit);
+    let by = scale_bar(&mut svg, &l);
+    let surfaces = if outlines.is_empty() {
+        ""
+    } else {
+        "white outlines: surfaces; "
+    };
+    let lines = [
+        format!("{surfaces}lights: outlines of luminous areas, ⊕ point-like"),
+        crate::rooms::legend(f.rooms, f.tasks),
+    ];
+    notes(&mut svg, &l, by, &lines);
     Ok(svg.finish())
 }
 
@@ -659,10 +710,12 @@ mod tests {
     fn a_long_narrow_grid_gives_a_picture_of_bounded_size() {
         let v = [1.0, 2.0, 3.0, 4.0];
         let f = Field::new(2, 2, 0.1, 1000.0, &v);
-        let (_, _, _, plot_h, height) = plan_layout(&f, 900.0);
+        let l = plan_layout(&f, 900.0);
         assert!(
-            plot_h <= MAX_PLOT_HEIGHT && height < 2000.0,
-            "{plot_h} {height}"
+            l.plot_h <= MAX_PLOT_HEIGHT && l.height < 2000.0,
+            "{} {}",
+            l.plot_h,
+            l.height
         );
         for svg in [
             isolux_svg(&f, "t", "lx", &[], &[]).unwrap(),

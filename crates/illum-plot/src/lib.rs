@@ -10,6 +10,7 @@
 //! - [`polar`]: polar intensity diagrams (C-plane pairs).
 //! - [`contour`]: isolux plans, false-colour grids and the surface atlas.
 //! - [`colormap`]: the viridis colour map and the PNG encoder for false-colour rasters.
+//! - [`rooms`]: rooms (walls, openings) and task areas on the plans.
 //! - [`fisheye`]: fisheye false-colour pictures of sky luminance.
 //! - [`svg`]: the SVG writer itself.
 //! - [`ticks`]: "nice" axis ticks.
@@ -39,6 +40,7 @@ pub mod fisheye;
 pub mod luminance_image;
 pub mod plan;
 pub mod polar;
+pub mod rooms;
 pub mod smooth;
 pub mod svg;
 pub mod ticks;

@@ -24,6 +24,14 @@ pub enum PlanKind {
     /// A luminaire's luminous opening (or an area light) seen from above, as its outline
     /// polygon: drawn to scale, filled light red, with its name.
     LuminousArea,
+    /// A room's floor outline (its walls seen from above): a thick black outline.
+    Room,
+    /// An opening of a room: two points, a window or door in a wall (a thick blue bar); more,
+    /// a skylight (a blue outline). A label "glazed" adds the white centre line of a pane.
+    Opening,
+    /// A task area's immediate surrounding or background band's outer edge: an orange
+    /// dashed outline.
+    TaskBand,
 }
 
 /// One item of a plan: a polygon, a polyline or a point in scene (x, y), m.
@@ -68,13 +76,13 @@ impl Plan {
         let ((x0, y0), (x1, y1)) = self
             .bounds()
             .ok_or_else(|| PlotError::Empty("the plan has nothing to draw".into()))?;
-        let (left, top, right, bottom) = (60.0, 50.0, 20.0, 50.0);
+        let (left, top, right, bottom) = (70.0, 50.0, 20.0, 96.0);
         let scale = ((width - left - right) / (x1 - x0)).min(1.5 * width / (y1 - y0));
         let (pw, ph) = ((x1 - x0) * scale, (y1 - y0) * scale);
         let mut svg = Svg::new(width, top + ph + bottom);
         let px = |x: f64| left + (x - x0) * scale;
         let py = |y: f64| top + ph - (y - y0) * scale;
-        svg.bold_text(width / 2.0, 26.0, &self.title, 14.0, Anchor::Middle);
+        svg.bold_text(width / 2.0, 28.0, &self.title, 17.0, Anchor::Middle);
         svg.rect(left, top, pw, ph, "#ffffff", Some("#333"), 1.0);
         axes(&mut svg, (x0, x1), (y0, y1), &px, &py);
         svg.raw(&format!(
@@ -82,7 +90,10 @@ impl Plan {
         ));
         for kind in [
             PlanKind::Surface,
+            PlanKind::Room,
+            PlanKind::Opening,
             PlanKind::Grid,
+            PlanKind::TaskBand,
             PlanKind::Task,
             PlanKind::Route,
             PlanKind::LuminousArea,
@@ -94,14 +105,14 @@ impl Plan {
             }
         }
         svg.raw("</g>");
-        svg.text(
-            width - right,
-            top + ph + 40.0,
-            "grey: surfaces; blue dashed: grids; orange: task and anti-panic areas; green: escape routes; red: luminous areas, ⊕ point-like lights",
-            10.0,
-            Anchor::End,
-            "#555",
-        );
+        let legend = [
+            "grey: surfaces; black: rooms' walls; blue: openings (white line: glazed); blue dashed: grids",
+            "orange: task and anti-panic areas (dashed: 0.5 m surroundings, 3 m backgrounds); green: escape routes",
+            "red: luminous areas, ⊕ point-like lights",
+        ];
+        for (k, t) in legend.iter().enumerate() {
+            svg.text(left, top + ph + 52.0 + 17.0 * k as f64, t, 12.0, Anchor::Start, "#444");
+        }
         Ok(svg.finish())
     }
 }
@@ -120,9 +131,9 @@ fn axes(
         svg.line(px(t), py(yr.0), px(t), py(yr.0) + 5.0, "#333", 1.0);
         svg.text(
             px(t),
-            py(yr.0) + 18.0,
+            py(yr.0) + 20.0,
             &label(t, sx),
-            11.0,
+            14.0,
             Anchor::Middle,
             "#333",
         );
@@ -133,22 +144,22 @@ fn axes(
         svg.line(px(xr.0) - 5.0, py(t), px(xr.0), py(t), "#333", 1.0);
         svg.text(
             px(xr.0) - 8.0,
-            py(t) + 4.0,
+            py(t) + 5.0,
             &label(t, sy),
-            11.0,
+            14.0,
             Anchor::End,
             "#333",
         );
     }
     svg.text(
         px(xr.1),
-        py(yr.0) + 34.0,
+        py(yr.0) + 38.0,
         "x (m)",
-        12.0,
+        15.0,
         Anchor::End,
         "#222",
     );
-    svg.vertical_text(16.0, py(0.5 * (yr.0 + yr.1)), "y (m)", 12.0);
+    svg.vertical_text(18.0, py(0.5 * (yr.0 + yr.1)), "y (m)", 15.0);
 }
 
 /// The centre of a polygon's points.
@@ -177,15 +188,34 @@ fn draw(svg: &mut Svg, it: &PlanItem, pts: &[(f64, f64)]) {
                 first.0 + 4.0,
                 first.1 - 4.0,
                 &it.label,
-                10.0,
+                12.0,
                 Anchor::Start,
                 PALETTE[0],
             );
         }
+        PlanKind::Room => svg.polygon(pts, "none", Some("#222"), 3.0),
+        PlanKind::Opening if pts.len() == 2 => {
+            svg.polyline(pts, "#1565c0", 9.0);
+            if it.label == "glazed" {
+                svg.polyline(pts, "#ffffff", 2.0);
+            }
+        }
+        PlanKind::Opening => svg.polygon(pts, "#dcebfa", Some("#1565c0"), 2.5),
+        PlanKind::TaskBand => {
+            let d: Vec<String> = pts
+                .iter()
+                .map(|p| format!("{:.2},{:.2}", p.0, p.1))
+                .collect();
+            svg.raw(&format!(
+                r##"<polygon points="{}" fill="none" stroke="{}" stroke-width="1.5" stroke-dasharray="8 5"/>"##,
+                d.join(" "),
+                PALETTE[1]
+            ));
+        }
         PlanKind::Task => {
             svg.polygon(pts, "none", Some(PALETTE[1]), 2.0);
             let c = centre(pts);
-            svg.text(c.0, c.1 + 4.0, &it.label, 10.0, Anchor::Middle, PALETTE[1]);
+            svg.text(c.0, c.1 + 5.0, &it.label, 13.0, Anchor::Middle, PALETTE[1]);
         }
         PlanKind::Route => {
             svg.polyline(pts, PALETTE[2], 3.0);
@@ -193,7 +223,7 @@ fn draw(svg: &mut Svg, it: &PlanItem, pts: &[(f64, f64)]) {
                 first.0 + 4.0,
                 first.1 - 6.0,
                 &it.label,
-                10.0,
+                12.0,
                 Anchor::Start,
                 PALETTE[2],
             );
@@ -210,7 +240,7 @@ fn draw(svg: &mut Svg, it: &PlanItem, pts: &[(f64, f64)]) {
                 label_at.0,
                 label_at.1,
                 &it.label,
-                9.0,
+                11.0,
                 Anchor::Start,
                 "#c00000",
             );
@@ -221,7 +251,7 @@ fn draw(svg: &mut Svg, it: &PlanItem, pts: &[(f64, f64)]) {
                 first.0,
                 first.1 - 7.0,
                 &it.label,
-                9.0,
+                11.0,
                 Anchor::Start,
                 "#c00000",
             );
@@ -231,7 +261,7 @@ fn draw(svg: &mut Svg, it: &PlanItem, pts: &[(f64, f64)]) {
             svg.circle(x, y, 6.0, "#ffffff", Some("#c00000"), 1.6);
             svg.line(x - 6.0, y, x + 6.0, y, "#c00000", 1.1);
             svg.line(x, y - 6.0, x, y + 6.0, "#c00000", 1.1);
-            svg.text(x + 8.0, y - 6.0, &it.label, 9.0, Anchor::Start, "#c00000");
+            svg.text(x + 8.0, y - 6.0, &it.label, 11.0, Anchor::Start, "#c00000");
         }
     }
 }

@@ -41,12 +41,19 @@ impl Axis {
     /// Round scene coordinates along an axis of length `len` and where they are (u): about
     /// `target` ticks.
     pub fn ticks(&self, len: f64, target: usize) -> Vec<(f64, f64)> {
-        let (a, b) = (self.value(0.0), self.value(len));
+        self.ticks_between(0.0, len, target)
+    }
+
+    /// Round scene coordinates between u = `u0` and `u1` (m, `u0` < `u1`) and where they
+    /// are (u): about `target` ticks.
+    pub fn ticks_between(&self, u0: f64, u1: f64, target: usize) -> Vec<(f64, f64)> {
+        let (a, b) = (self.value(u0), self.value(u1));
         let (lo, hi) = (a.min(b), a.max(b));
+        let eps = 1e-9 * (u1 - u0).abs().max(u0.abs()).max(u1.abs());
         crate::ticks::nice_ticks(lo, hi, target)
             .into_iter()
             .map(|t| ((t - self.origin) / self.sign, t))
-            .filter(|&(u, _)| u >= -1e-9 * len && u <= len * (1.0 + 1e-9))
+            .filter(|&(u, _)| u >= u0 - eps && u <= u1 + eps)
             .collect()
     }
 }

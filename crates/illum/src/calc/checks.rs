@@ -23,46 +23,98 @@ fn is_luminaire(light: &dyn Light) -> bool {
 }
 
 /// Counts the receivers closer than 5 × a luminaire's largest luminous dimension (the
-/// photometric distance rule), one warning per luminaire that has any.
+/// photometric distance rule): one warning per luminaire that has any, except that the
+/// luminaires of one `[[array]]` (named "<array> i,j") with the same limit share one.
 pub(super) fn near_field_warnings(scene: &Scene) -> Vec<String> {
+    // Per light that has near receivers: its name, the count and the limit, m.
+    let near: Vec<(&str, usize, f64)> = scene
+        .lights
+        .iter()
+        .filter_map(|l| {
+            let (n, limit) = near_receivers(scene, l.light.as_ref())?;
+            (n > 0).then_some((l.name.as_str(), n, limit))
+        })
+        .collect();
     let mut out = Vec::new();
-    for l in &scene.lights {
-        let size = l.light.size_m();
-        let (Some(pos), true) = (l.light.position(), size > 0.0) else {
-            continue;
-        };
-        if !is_luminaire(l.light.as_ref()) {
+    let mut done = vec![false; near.len()];
+    for k in 0..near.len() {
+        if done[k] {
             continue;
         }
-        let limit = 5.0 * size;
-        let mut n = 0usize;
-        for g in &scene.grids {
-            // Distance from the light to the grid's plane bounds the nearest point.
-            let d = (pos - g.corner).dot(g.normal()).abs();
-            if d < limit {
-                for j in 0..g.n2 {
-                    for i in 0..g.n1 {
-                        if (g.point(i, j) - pos).length() < limit {
-                            n += 1;
-                        }
+        let (name, n, limit) = near[k];
+        let group: Vec<usize> = match array_of(name) {
+            Some(a) => (k..near.len())
+                .filter(|&m| array_of(near[m].0) == Some(a) && near[m].2 == limit)
+                .collect(),
+            None => vec![k],
+        };
+        for &m in &group {
+            done[m] = true;
+        }
+        out.push(match (group.len(), array_of(name)) {
+            (2.., Some(a)) => {
+                let of = scene
+                    .lights
+                    .iter()
+                    .filter(|l| array_of(&l.name) == Some(a))
+                    .count();
+                let total: usize = group.iter().map(|&m| near[m].1).sum();
+                let last = near[group[group.len() - 1]].0;
+                format!(
+                    "array {a}: {} of its {of} luminaires ({name} … {last}) are closer than 5 × their largest luminous dimension ({} m) to receivers ({total} receivers in all, counted once per luminaire): the far-field law is approximate there; consider near_field = 4",
+                    group.len(),
+                    metres(limit)
+                )
+            }
+            _ => format!(
+                "{name}: {n} receivers are closer than 5 × its largest luminous dimension ({} m): the far-field law is approximate there; consider near_field = 4",
+                metres(limit)
+            ),
+        });
+    }
+    out
+}
+
+/// The array a light belongs to by its name: `[[array]]` names luminaire (i, j)
+/// "<array> i,j".
+fn array_of(name: &str) -> Option<&str> {
+    let (array, ij) = name.rsplit_once(' ')?;
+    let (i, j) = ij.split_once(',')?;
+    let index = |s: &str| !s.is_empty() && s.bytes().all(|b| b.is_ascii_digit());
+    (index(i) && index(j) && !array.is_empty()).then_some(array)
+}
+
+/// For a photometric luminaire with a luminous size: how many receivers (grid points and
+/// points) lie closer than 5 × its largest luminous dimension, and that limit (m).
+fn near_receivers(scene: &Scene, light: &dyn Light) -> Option<(usize, f64)> {
+    let size = light.size_m();
+    let (Some(pos), true) = (light.position(), size > 0.0) else {
+        return None;
+    };
+    if !is_luminaire(light) {
+        return None;
+    }
+    let limit = 5.0 * size;
+    let mut n = 0usize;
+    for g in &scene.grids {
+        // Distance from the light to the grid's plane bounds the nearest point.
+        let d = (pos - g.corner).dot(g.normal()).abs();
+        if d < limit {
+            for j in 0..g.n2 {
+                for i in 0..g.n1 {
+                    if (g.point(i, j) - pos).length() < limit {
+                        n += 1;
                     }
                 }
             }
         }
-        for p in &scene.points {
-            if (p.receiver.position - pos).length() < limit {
-                n += 1;
-            }
-        }
-        if n > 0 {
-            out.push(format!(
-                "{}: {n} receivers are closer than 5 × its largest luminous dimension ({} m): the far-field law is approximate there; consider near_field = 4",
-                l.name,
-                metres(limit)
-            ));
-        }
     }
-    out
+    n += scene
+        .points
+        .iter()
+        .filter(|p| (p.receiver.position - pos).length() < limit)
+        .count();
+    Some((n, limit))
 }
 
 /// A length, m, for a message: at most 4 decimals, trailing zeros dropped (5 × 1.12 m is
@@ -518,5 +570,50 @@ mod metres_tests {
         assert_eq!(super::metres(5.0 * 1.12), "5.6");
         assert_eq!(super::metres(0.123456), "0.1235");
         assert_eq!(super::metres(12.0), "12");
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn array_names_are_recognised() {
+        assert_eq!(array_of("DL 1,1"), Some("DL"));
+        assert_eq!(array_of("row A 12,3"), Some("row A"));
+        for other in ["DL", "DL 1", "DL 1,", "DL ,2", "DL a,1", " 1,1", "DL 1,1x"] {
+            assert_eq!(array_of(other), None, "{other}");
+        }
+    }
+
+    /// Six downlights of a 3 × 2 array 0.3 m above a grid (the bundled downlight is
+    /// 0.15 m across, so the limit is 0.75 m) and one lone luminaire: the array's six give
+    /// one warning, the lone one its own.
+    #[test]
+    fn near_field_warnings_of_an_array_are_grouped() {
+        let dir = std::env::temp_dir().join(format!("illum-near-{}", std::process::id()));
+        std::fs::create_dir_all(&dir).unwrap();
+        let ies = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../../examples/downlight.ies");
+        let toml = format!(
+            "[[array]]\nname = \"DL\"\nfile = {ies:?}\ncorner = [1.0, 1.0, 1.1]\ncount = [3, 2]\nspacing = [2.0, 2.0]\n[[light]]\nname = \"lone\"\ntype = \"luminaire\"\nfile = {ies:?}\nposition = [5.5, 3.5, 1.1]\n[[grid]]\nname = \"g\"\ncorner = [0.0, 0.0, 0.8]\nedge1 = [6.0, 0.0, 0.0]\nedge2 = [0.0, 4.0, 0.0]\nspacing = 0.1\n"
+        );
+        let path = dir.join("near.toml");
+        std::fs::write(&path, toml).unwrap();
+        let scene = crate::scene::load(&path).unwrap();
+        let w = near_field_warnings(&scene);
+        std::fs::remove_dir_all(&dir).unwrap();
+        assert_eq!(w.len(), 2, "{w:#?}");
+        let array = w.iter().find(|m| m.starts_with("array DL")).expect("the array's warning");
+        assert!(
+            array.starts_with("array DL: 6 of its 6 luminaires (DL 1,1 … DL 3,2) are closer than 5 × their largest luminous dimension (0.75 m)"),
+            "{array}"
+        );
+        assert!(w.iter().any(|m| m.starts_with("lone: ")), "{w:#?}");
+        // The grouped count is the sum of the luminaires' own counts (each of the six sees
+        // the same disk of grid points, 1 m or more from the grid's edges).
+        let dl = scene.lights.iter().find(|l| l.name == "DL 1,1").unwrap();
+        let one = near_receivers(&scene, dl.light.as_ref()).unwrap().0;
+        assert!(one > 0);
+        assert!(array.contains(&format!("({} receivers in all", 6 * one)), "{array}");
     }
 }

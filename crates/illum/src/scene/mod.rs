@@ -16,6 +16,7 @@ mod maintenance;
 mod observer;
 mod room;
 pub use room::FloorArea;
+pub use room::{PlanOpening, RoomPlan};
 mod spectral;
 mod value;
 mod viewpoint;
@@ -172,6 +173,8 @@ pub struct Scene {
     pub grid_floors: Vec<Option<FloorArea>>,
     /// The requirement checks (`[[task]]`, `[[escape_route]]`, `[[anti_panic]]`).
     pub compliance: crate::compliance::Checks,
+    /// The `[[room]]`s as plans draw them (floor outline, openings).
+    pub rooms: Vec<RoomPlan>,
     /// Notes (conversions made, unusual settings).
     pub warnings: Vec<String>,
     /// Eye positions for the spectral results (`[[viewpoint]]`).
@@ -371,11 +374,13 @@ pub fn parse(text: &str, path: &Path, base_dir: &Path) -> Result<Scene, SceneErr
     let mut workplanes = Vec::new();
     let mut room_surfaces = 0;
     let mut room_tasks = Vec::new();
+    let mut room_plans = Vec::new();
     for (i, (t, off)) in top.rooms.iter().enumerate() {
         let tb = Table::new(t, format!("[[room]] #{}", i + 1), *off, &src);
         let r = room::parse_room(&tb, i, top.scale, &parsed.lights, parsed.quantity)?;
         surfaces.extend(r.surfaces);
         room_tasks.extend(r.tasks);
+        room_plans.push(r.plan);
         room_surfaces = surfaces.len();
         workplanes.extend(r.workplane);
     }
@@ -500,6 +505,7 @@ pub fn parse(text: &str, path: &Path, base_dir: &Path) -> Result<Scene, SceneErr
         requirements,
         daylight_factor,
         compliance: checks,
+        rooms: room_plans,
         warnings,
         viewpoints,
         spectral,

@@ -88,6 +88,69 @@ pub(super) struct Room {
     pub workplane: Option<Workplane>,
     /// The EN 12464-1 task areas of its `[[room.task]]` tables.
     pub tasks: Vec<TaskArea>,
+    /// What plans draw of it.
+    pub plan: RoomPlan,
+}
+
+/// A room as plans draw it from above: its floor outline and its openings (scene x, y in m).
+#[derive(Clone, Debug, PartialEq)]
+pub struct RoomPlan {
+    /// The room's name.
+    pub name: String,
+    /// The floor's corners counter-clockwise seen from above, (x, y) in m.
+    pub floor: Vec<DVec2>,
+    /// The floor's height, m.
+    pub elevation: f64,
+    /// The room's height (floor to ceiling), m.
+    pub height: f64,
+    /// The openings: a wall opening as its two ends on the floor outline, a skylight as its
+    /// four corners; (x, y) in m.
+    pub openings: Vec<PlanOpening>,
+}
+
+/// An opening of a [`RoomPlan`].
+#[derive(Clone, Debug, PartialEq)]
+pub struct PlanOpening {
+    /// Two points (a wall opening's ends along the wall) or four (a skylight), (x, y) in m.
+    pub points: Vec<DVec2>,
+    /// Whether a pane fills it (`tau`).
+    pub glazed: bool,
+}
+
+impl RoomPlan {
+    /// The plan of a room: its outline and the openings in its walls and ceiling.
+    fn new(
+        name: &str,
+        outline: &Outline,
+        (elevation, height): (f64, f64),
+        openings: &[Opening],
+        skylights: &[Skylight],
+    ) -> RoomPlan {
+        let walls = openings.iter().map(|o| {
+            let (a, b) = outline.edge(o.wall);
+            let d = (b - a).normalize();
+            PlanOpening {
+                points: vec![a + d * o.u[0], a + d * o.u[1]],
+                glazed: o.glazing.is_some(),
+            }
+        });
+        let roofs = skylights.iter().map(|s| PlanOpening {
+            points: vec![
+                DVec2::new(s.x[0], s.y[0]),
+                DVec2::new(s.x[1], s.y[0]),
+                DVec2::new(s.x[1], s.y[1]),
+                DVec2::new(s.x[0], s.y[1]),
+            ],
+            glazed: s.glazing.is_some(),
+        });
+        RoomPlan {
+            name: name.to_string(),
+            floor: outline.points.clone(),
+            elevation,
+            height,
+            openings: walls.chain(roofs).collect(),
+        }
+    }
 }
 
 /// A room's work-plane grid with its requirement and daylight-factor flag.
@@ -319,10 +382,12 @@ pub(super) fn parse_room(
             &ttb, k, scale, &frame, quantity,
         )?);
     }
+    let plan = RoomPlan::new(&name, &outline, (z0, height), &openings, &skylights);
     Ok(Room {
         surfaces,
         workplane,
         tasks,
+        plan,
     })
 }
 

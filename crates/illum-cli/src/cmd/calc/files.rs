@@ -9,9 +9,10 @@ use illum::illuminance::CalcGrid;
 use illum::light::{DiskLight, Light, SphereLight};
 use illum::scene::Scene;
 use illum::units::format_number;
+use illum::compliance::en12464::{BACKGROUND_WIDTH_M, SURROUNDING_WIDTH_M};
 use illum_plot::contour::{
     false_colour_svg, isolux_svg, rotate_quarter, surfaces_svg, Axis, Field, PlanMarker,
-    SurfaceScale, DF_LEVELS_PERCENT,
+    PlanRoom, PlanTask, SurfaceScale, DF_LEVELS_PERCENT,
 };
 use illum_plot::{encode, ImageFormat};
 use std::collections::HashSet;
@@ -120,6 +121,91 @@ fn markers(scene: &Scene, g: &CalcGrid) -> Vec<PlanMarker> {
             })
         })
         .collect()
+}
+
+/// Whether grid `g` lies flat (its normal along z): only such grids get rooms and tasks
+/// drawn on their plans.
+fn is_flat(g: &CalcGrid) -> bool {
+    g.normal().z.abs() > 1.0 - 1e-9
+}
+
+/// The scene's rooms whose floor lies under grid `g` (the grid's plane between floor and
+/// ceiling, their floors overlapping it), in the grid's (u, v), m; none unless the grid
+/// lies flat.
+fn rooms_on(scene: &Scene, g: &CalcGrid) -> Vec<PlanRoom> {
+    if !is_flat(g) {
+        return Vec::new();
+    }
+    let (e1, e2) = (g.edge1.normalize(), g.edge2.normalize());
+    let (l1, l2) = (g.edge1.length(), g.edge2.length());
+    let uv = |x: f64, y: f64| {
+        let q = DVec3::new(x, y, g.corner.z) - g.corner;
+        (q.dot(e1), q.dot(e2))
+    };
+    let z = g.corner.z;
+    scene
+        .rooms
+        .iter()
+        .filter(|r| z >= r.elevation - 1e-6 && z <= r.elevation + r.height + 1e-6)
+        .map(|r| PlanRoom {
+            floor: r.floor.iter().map(|p| uv(p.x, p.y)).collect(),
+            openings: r
+                .openings
+                .iter()
+                .map(|o| (o.points.iter().map(|p| uv(p.x, p.y)).collect(), o.glazed))
+                .collect(),
+        })
+        .filter(|r| {
+            let (lo, hi) = r.floor.iter().fold(
+                ((f64::INFINITY, f64::INFINITY), (f64::NEG_INFINITY, f64::NEG_INFINITY)),
+                |(lo, hi), &(u, v)| ((lo.0.min(u), lo.1.min(v)), (hi.0.max(u), hi.1.max(v))),
+            );
+            lo.0 < l1 && hi.0 > 0.0 && lo.1 < l2 && hi.1 > 0.0
+        })
+        .collect()
+}
+
+/// The task areas (`[[task]]`, `[[room.task]]`) within a metre of a flat grid's plane, with
+/// their 0.5 m surrounding and 3 m background bands where checked, and the anti-panic areas,
+/// in the grid's (u, v), m.
+fn tasks_on(scene: &Scene, g: &CalcGrid) -> Vec<PlanTask> {
+    if !is_flat(g) {
+        return Vec::new();
+    }
+    let (e1, e2) = (g.edge1.normalize(), g.edge2.normalize());
+    let uv = |q: DVec3| ((q - g.corner).dot(e1), (q - g.corner).dot(e2));
+    let near = |c: DVec3, a: DVec3, b: DVec3| {
+        (c.z - g.corner.z).abs() <= 1.0 && a.cross(b).normalize_or_zero().z.abs() > 1.0 - 1e-9
+    };
+    // The rectangle from `c` along `a` and `b`, grown by `d` (m) on every side.
+    let rect = |c: DVec3, a: DVec3, b: DVec3, d: f64| -> Vec<(f64, f64)> {
+        let (ua, ub) = (a.normalize_or_zero() * d, b.normalize_or_zero() * d);
+        let c = c - ua - ub;
+        let (a, b) = (a + 2.0 * ua, b + 2.0 * ub);
+        [c, c + a, c + a + b, c + b].map(uv).to_vec()
+    };
+    let c = &scene.compliance;
+    let tasks = c.tasks.iter().filter(|t| near(t.corner, t.edge1, t.edge2)).map(|t| {
+        let band = |d: f64| {
+            if t.bands {
+                rect(t.corner, t.edge1, t.edge2, d)
+            } else {
+                Vec::new()
+            }
+        };
+        PlanTask {
+            label: t.name.clone(),
+            area: rect(t.corner, t.edge1, t.edge2, 0.0),
+            surrounding: band(SURROUNDING_WIDTH_M),
+            background: band(SURROUNDING_WIDTH_M + BACKGROUND_WIDTH_M),
+        }
+    });
+    let panic = c.anti_panic.iter().filter(|a| near(a.corner, a.edge1, a.edge2)).map(|a| PlanTask {
+        label: a.name.clone(),
+        area: rect(a.corner, a.edge1, a.edge2, 0.0),
+        ..PlanTask::default()
+    });
+    tasks.chain(panic).collect()
 }
 
 /// A grid's name as a file name: characters other than letters, digits, `-` and `_` become
@@ -329,6 +415,13 @@ pub(crate) struct Oriented {
     /// Per value (u fastest), whether the point is left out of the grid's figures (off the
     /// floor, inside a solid); `None` when none is.
     pub mask: Option<Vec<bool>>,
+    /// The rooms drawn on the picture (see [`Oriented::with_rooms`]), in (u, v).
+    pub rooms: Vec<PlanRoom>,
+    /// The task areas drawn on the picture, in (u, v).
+    pub tasks: Vec<PlanTask>,
+    /// For a grid turned a quarter, its edge 1's length (m): (u, v) of the grid become
+    /// (v, len − u).
+    turned: Option<f64>,
 }
 
 impl Oriented {
@@ -337,7 +430,38 @@ impl Oriented {
         let mut f = Field::new(self.n.0, self.n.1, self.len.0, self.len.1, &self.values);
         f.axes = self.axes.clone();
         f.mask = self.mask.as_deref();
+        f.rooms = &self.rooms;
+        f.tasks = &self.tasks;
         f
+    }
+
+    /// With the scene's rooms (walls, openings) and task areas on grid `g`'s plane drawn
+    /// (for a flat grid; see `rooms_on`, `tasks_on`).
+    pub fn with_rooms(mut self, scene: &Scene, g: &CalcGrid) -> Self {
+        let turned = self.turned;
+        let turn = |p: Vec<(f64, f64)>| -> Vec<(f64, f64)> {
+            match turned {
+                Some(len1) => p.into_iter().map(|(u, v)| (v, len1 - u)).collect(),
+                None => p,
+            }
+        };
+        self.rooms = rooms_on(scene, g)
+            .into_iter()
+            .map(|r| PlanRoom {
+                floor: turn(r.floor),
+                openings: r.openings.into_iter().map(|(o, gl)| (turn(o), gl)).collect(),
+            })
+            .collect();
+        self.tasks = tasks_on(scene, g)
+            .into_iter()
+            .map(|t| PlanTask {
+                area: turn(t.area),
+                surrounding: turn(t.surrounding),
+                background: turn(t.background),
+                ..t
+            })
+            .collect();
+        self
     }
 
     /// With grid `g`'s excluded points `mask` (edge-1 index fastest) masked on the picture.
@@ -378,6 +502,9 @@ pub(crate) fn oriented(
             markers,
             outlines,
             mask: None,
+            rooms: Vec::new(),
+            tasks: Vec::new(),
+            turned: None,
         };
     }
     let turn = |(u, v): (f64, f64)| (v, len1 - u);
@@ -405,6 +532,9 @@ pub(crate) fn oriented(
         markers,
         outlines: outlines.into_iter().map(turn_all).collect(),
         mask: None,
+        rooms: Vec::new(),
+        tasks: Vec::new(),
+        turned: Some(len1),
     }
 }
 
@@ -417,7 +547,9 @@ pub(crate) fn plans(
     unit: &str,
 ) -> CliResult<(String, Vec<u8>)> {
     let (values, unit, title) = shown(g, r, unit);
-    let o = oriented(g, values, markers(scene, g), outlines(scene, g)).masked(g, r.excluded_mask());
+    let o = oriented(g, values, markers(scene, g), outlines(scene, g))
+        .masked(g, r.excluded_mask())
+        .with_rooms(scene, g);
     let mut field = o.field();
     if r.daylight_factor.is_some() {
         field.levels = Some(&DF_LEVELS_PERCENT);

@@ -6,6 +6,7 @@ use crate::cmd::calc::files::{luminous_outline, plans};
 use crate::cmd::calc::summary::verdict;
 use crate::error::{CliError, CliResult};
 use illum::calc::{GridResults, Prepared, Results};
+use illum::compliance::en12464::{BACKGROUND_WIDTH_M, SURROUNDING_WIDTH_M};
 use illum::compliance::CheckResult;
 use illum::distribution::IntensityDistribution;
 use illum::geometry::convex_hull_2d;
@@ -28,10 +29,12 @@ table { border-collapse: collapse; margin: 4pt 0 8pt; } th, td { border: 1px sol
 th { background: #eee; } td.l, th.l { text-align: left; }
 td.pass { color: #075e07; font-weight: bold; } td.fail { color: #a00000; font-weight: bold; }
 img { max-width: 100%; height: auto; display: block; margin: 4pt 0; }
-img.polar { max-width: 55%; }
+img.polar { max-width: 70%; }
 .pair { display: flex; gap: 6pt; flex-wrap: wrap; } .pair img { max-width: 49%; }
 section { break-inside: auto; } section.page { break-before: page; }
 .grid-block, .lum-block { break-inside: avoid; }
+.stack img { width: 100%; max-width: 100%; break-inside: avoid; margin: 6pt 0; }
+.grid-block h3 { break-after: avoid; }
 table.ugr td, table.ugr th { font-size: 8pt; padding: 1pt 3pt; }
 .note { color: #555; font-size: 9pt; }
 td.nw { white-space: nowrap; }
@@ -297,9 +300,23 @@ pub fn plan_of(scene: &Scene) -> Plan {
     for g in &scene.grids {
         push(PlanKind::Grid, &g.name, rect(g.corner, g.edge1, g.edge2));
     }
+    for r in &scene.rooms {
+        push(PlanKind::Room, &r.name, r.floor.iter().map(|q| (q.x, q.y)).collect());
+        for o in &r.openings {
+            let label = if o.glazed { "glazed" } else { "open" };
+            push(PlanKind::Opening, label, o.points.iter().map(|q| (q.x, q.y)).collect());
+        }
+    }
     let c = &scene.compliance;
     for t in &c.tasks {
         push(PlanKind::Task, &t.name, rect(t.corner, t.edge1, t.edge2));
+        if t.bands {
+            for d in [SURROUNDING_WIDTH_M, SURROUNDING_WIDTH_M + BACKGROUND_WIDTH_M] {
+                let (u, v) = (t.edge1.normalize_or_zero() * d, t.edge2.normalize_or_zero() * d);
+                let band = rect(t.corner - u - v, t.edge1 + 2.0 * u, t.edge2 + 2.0 * v);
+                push(PlanKind::TaskBand, "", band);
+            }
+        }
     }
     for a in &c.anti_panic {
         push(PlanKind::Task, &a.name, rect(a.corner, a.edge1, a.edge2));
@@ -348,16 +365,11 @@ fn grids(h: &mut String, scene: &Scene, r: &Results) -> CliResult {
     grid_table(h, &r.grids, &r.unit);
     for (g, gr) in scene.grids.iter().zip(&r.grids) {
         let (iso, png) = plans(scene, g, gr, &r.unit)?;
-        // Wide pictures (a corridor) one above the other, others side by side.
-        let (l1, l2) = (g.edge1.length(), g.edge2.length());
-        let class = if l1.max(l2) > 1.8 * l1.min(l2) {
-            "stack"
-        } else {
-            "pair"
-        };
+        // One picture a row, the page's width: side by side, their axis text printed at
+        // about 4 pt could not be read.
         let _ = write!(
             h,
-            r#"<div class="grid-block"><h3>{}</h3><div class="{class}">{}{}</div></div>"#,
+            r#"<div class="grid-block"><h3>{}</h3><div class="stack">{}{}</div></div>"#,
             esc(&g.name),
             svg_img(&iso, &format!("isolux plan of {}", g.name)),
             img("image/png", &png, &format!("false colour of {}", g.name))

@@ -1,0 +1,178 @@
+//! Rooms and task areas on the isolux and false-colour plans: a room's floor outline with
+//! its openings (windows and doors in the walls, skylights), and EN 12464-1 task areas with
+//! their immediate surrounding and background bands, all in the plan's (u, v) metres.
+
+use crate::svg::{Anchor, Svg};
+
+/// The colour of openings (windows, doors, skylights).
+pub const OPENING_COLOUR: &str = "#1565c0";
+/// The colour of task areas and their bands.
+pub const TASK_COLOUR: &str = "#c2185b";
+/// The colour of a room's floor outline (its walls seen from above).
+pub const WALL_COLOUR: &str = "#222222";
+
+/// A room on a plan: its floor outline and openings, (u, v) in m.
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct PlanRoom {
+    /// The floor's corners (u, v), m.
+    pub floor: Vec<(f64, f64)>,
+    /// The openings: two points for a wall opening (its ends along the wall), more for a
+    /// skylight's outline; (u, v) in m, with whether a pane fills it.
+    pub openings: Vec<(Vec<(f64, f64)>, bool)>,
+}
+
+/// A task area on a plan, (u, v) in m.
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct PlanTask {
+    /// Its name.
+    pub label: String,
+    /// The task area's corners.
+    pub area: Vec<(f64, f64)>,
+    /// The immediate surrounding's outer edge (empty: not drawn).
+    pub surrounding: Vec<(f64, f64)>,
+    /// The background's outer edge (empty: not drawn).
+    pub background: Vec<(f64, f64)>,
+}
+
+/// A polygon (closed) or polyline through `pts` (px) with a dash pattern (`dash` empty:
+/// solid) over a white halo, so that it reads on any colour.
+fn haloed(svg: &mut Svg, pts: &[(f64, f64)], closed: bool, colour: &str, width: f64, dash: &str) {
+    if pts.len() < 2 {
+        return;
+    }
+    let d: Vec<String> = pts
+        .iter()
+        .map(|p| format!("{:.2},{:.2}", p.0, p.1))
+        .collect();
+    let tag = if closed { "polygon" } else { "polyline" };
+    let dash = if dash.is_empty() {
+        String::new()
+    } else {
+        format!(r#" stroke-dasharray="{dash}""#)
+    };
+    svg.raw(&format!(
+        r##"<{tag} points="{p}" fill="none" stroke="#ffffff" stroke-width="{h}" stroke-opacity="0.85" stroke-linejoin="round"{dash}/><{tag} points="{p}" fill="none" stroke="{colour}" stroke-width="{width}" stroke-linejoin="round"{dash}/>"##,
+        p = d.join(" "),
+        h = width + 2.5,
+    ));
+}
+
+/// Draws `rooms` and `tasks` with the plan's mapping `to_px` from (u, v) m to px; `id`
+/// names the clip path of the floors (task bands stop at the walls).
+pub(crate) fn draw(
+    svg: &mut Svg,
+    id: &str,
+    rooms: &[PlanRoom],
+    tasks: &[PlanTask],
+    to_px: &dyn Fn((f64, f64)) -> (f64, f64),
+) {
+    let px = |pts: &[(f64, f64)]| -> Vec<(f64, f64)> { pts.iter().map(|&p| to_px(p)).collect() };
+    let floors: Vec<Vec<(f64, f64)>> = rooms
+        .iter()
+        .filter(|r| r.floor.len() >= 3)
+        .map(|r| px(&r.floor))
+        .collect();
+    let clipped = !floors.is_empty();
+    if clipped {
+        let mut clip = format!(r#"<clipPath id="{id}-floor">"#);
+        for f in &floors {
+            let d: Vec<String> = f.iter().map(|p| format!("{:.2},{:.2}", p.0, p.1)).collect();
+            clip.push_str(&format!(r#"<polygon points="{}"/>"#, d.join(" ")));
+        }
+        clip.push_str(&format!(r#"</clipPath><g clip-path="url(#{id}-floor)">"#));
+        svg.raw(&clip);
+    }
+    for t in tasks {
+        haloed(svg, &px(&t.background), true, TASK_COLOUR, 1.6, "2 4");
+        haloed(svg, &px(&t.surrounding), true, TASK_COLOUR, 1.6, "9 5");
+    }
+    if clipped {
+        svg.raw("</g>");
+    }
+    for f in &floors {
+        svg.polygon(f, "none", Some(WALL_COLOUR), 3.0);
+    }
+    for r in rooms {
+        for (o, glazed) in &r.openings {
+            let p = px(o);
+            if p.len() == 2 {
+                svg.polyline(&p, OPENING_COLOUR, 9.0);
+                if *glazed {
+                    svg.polyline(&p, "#ffffff", 2.0);
+                }
+            } else {
+                haloed(svg, &p, true, OPENING_COLOUR, 3.0, if *glazed { "" } else { "7 4" });
+            }
+        }
+    }
+    for t in tasks {
+        let a = px(&t.area);
+        haloed(svg, &a, true, TASK_COLOUR, 2.6, "");
+        if let Some(&(x0, y0)) = a.first() {
+            // The label above the area's first corner's side, on a white box.
+            let (lx, ly) = a
+                .iter()
+                .fold((x0, y0), |(mx, my), &(x, y)| (mx.min(x), my.min(y)));
+            let w = 7.8 * t.label.chars().count() as f64 + 8.0;
+            svg.rect(lx + 3.0, ly + 4.0, w, 18.0, "#ffffff", None, 0.0);
+            svg.text(lx + 7.0, ly + 18.0, &t.label, 13.0, Anchor::Start, TASK_COLOUR);
+        }
+    }
+}
+
+/// The legend's words for what `rooms` and `tasks` put on a plan (empty: nothing).
+pub(crate) fn legend(rooms: &[PlanRoom], tasks: &[PlanTask]) -> String {
+    let mut parts = Vec::new();
+    if !rooms.is_empty() {
+        parts.push("black: the room's walls".to_string());
+    }
+    if rooms.iter().any(|r| !r.openings.is_empty()) {
+        parts.push("blue: openings (white centre line: glazed; dashed: skylight without glass)".into());
+    }
+    if !tasks.is_empty() {
+        let bands = tasks.iter().any(|t| !t.surrounding.is_empty());
+        parts.push(if bands {
+            "pink: task areas (solid), their 0.5 m surroundings (dashed) and 3 m backgrounds (dotted)".into()
+        } else {
+            "pink: task areas".into()
+        });
+    }
+    parts.join("; ")
+}
+
+/// The box (u0, v0, u1, v1), m, around `rooms`' floors and the rectangle [0, len1] ×
+/// [0, len2], with a margin (2 % of its larger side) when there are rooms, so that the walls
+/// and openings on its edge show whole.
+pub(crate) fn view(rooms: &[PlanRoom], len1: f64, len2: f64) -> [f64; 4] {
+    let mut b = [0.0, 0.0, len1, len2];
+    let floor = rooms.iter().flat_map(|r| r.floor.iter());
+    let mut any = false;
+    for &(u, v) in floor {
+        any = true;
+        b = [b[0].min(u), b[1].min(v), b[2].max(u), b[3].max(v)];
+    }
+    if any {
+        let m = 0.02 * (b[2] - b[0]).max(b[3] - b[1]);
+        b = [b[0] - m, b[1] - m, b[2] + m, b[3] + m];
+    }
+    b
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn the_view_holds_the_room_with_a_margin() {
+        let room = PlanRoom {
+            floor: vec![(-0.25, -0.25), (5.75, -0.25), (5.75, 3.75), (-0.25, 3.75)],
+            openings: vec![],
+        };
+        let v = view(&[room], 5.5, 3.5);
+        let m = 0.02 * 6.0;
+        for (a, b) in v.iter().zip([-0.25 - m, -0.25 - m, 5.75 + m, 3.75 + m]) {
+            assert!((a - b).abs() < 1e-12, "{v:?}");
+        }
+        assert_eq!(view(&[], 5.5, 3.5), [0.0, 0.0, 5.5, 3.5]);
+    }
+}

@@ -264,7 +264,14 @@ fn scale_bar(svg: &mut Svg, l: &Layout) -> f64 {
 /// The legend lines under a plan, from `y` down.
 fn notes(svg: &mut Svg, l: &Layout, y: f64, lines: &[String]) {
     for (k, t) in lines.iter().filter(|t| !t.is_empty()).enumerate() {
-        svg.text(l.left, y + 19.0 * k as f64, t, NOTE_PX, Anchor::Start, "#444");
+        svg.text(
+            l.left,
+            y + 19.0 * k as f64,
+            t,
+            NOTE_PX,
+            Anchor::Start,
+            "#444",
+        );
     }
 }
 
@@ -284,17 +291,38 @@ fn plan_axes(svg: &mut Svg, f: &Field, l: &Layout) {
     let s1 = step(&t1);
     for &(u, t) in &t1 {
         svg.line(l.x(u), yb, l.x(u), yb + 5.0, "#333", 1.0);
-        svg.text(l.x(u), yb + 21.0, &label(t, s1), TICK_PX, Anchor::Middle, "#333");
+        svg.text(
+            l.x(u),
+            yb + 21.0,
+            &label(t, s1),
+            TICK_PX,
+            Anchor::Middle,
+            "#333",
+        );
     }
     let t2 = a2.ticks_between(v0, v1, 6);
     let s2 = step(&t2);
     for &(v, t) in &t2 {
         svg.line(xl - 5.0, l.y(v), xl, l.y(v), "#333", 1.0);
-        svg.text(xl - 8.0, l.y(v) + 5.0, &label(t, s2), TICK_PX, Anchor::End, "#333");
+        svg.text(
+            xl - 8.0,
+            l.y(v) + 5.0,
+            &label(t, s2),
+            TICK_PX,
+            Anchor::End,
+            "#333",
+        );
     }
     let name = |a: &Axis| format!("{} (m)", a.name);
     let mid = 0.5 * (u0 + u1);
-    svg.text(l.x(mid), yb + 42.0, &name(a1), NAME_PX, Anchor::Middle, "#222");
+    svg.text(
+        l.x(mid),
+        yb + 42.0,
+        &name(a1),
+        NAME_PX,
+        Anchor::Middle,
+        "#222",
+    );
     svg.vertical_text(22.0, l.y(0.5 * (v0 + v1)), &name(a2), NAME_PX);
 }
 
@@ -347,7 +375,9 @@ fn overlay(
 fn plot_ground(svg: &mut Svg, f: &Field, l: &Layout, fill: &str) {
     svg.rect(l.left, l.top, l.plot_w, l.plot_h, "#ffffff", None, 0.0);
     let (gx, gy) = (l.x(0.0), l.y(f.len2));
-    svg.rect(gx, gy, f.len1 * l.scale, f.len2 * l.scale, fill, None, 0.0);
+    let larger = l.view != [0.0, 0.0, f.len1, f.len2];
+    let frame = larger.then_some("#aaaaaa");
+    svg.rect(gx, gy, f.len1 * l.scale, f.len2 * l.scale, fill, frame, 0.8);
 }
 
 /// The larger side of the box around `pts`.
@@ -421,8 +451,13 @@ pub fn isolux_svg(
     } else {
         "; grey outlines: surfaces"
     };
+    let lights = if markers.is_empty() {
+        ""
+    } else {
+        "; lights: outlines of luminous areas, ⊕ point-like"
+    };
     let lines = [
-        format!("isolines in {unit}; lights: outlines of luminous areas, ⊕ point-like{surfaces}"),
+        format!("isolines in {unit}{lights}{surfaces}"),
         crate::rooms::legend(f.rooms, f.tasks),
     ];
     notes(&mut svg, &l, by, &lines);
@@ -434,7 +469,10 @@ pub fn isolux_svg(
 fn isoline_labels(svg: &mut Svg, f: &Field, l: &Layout, labels: Vec<(f64, f64, String)>) {
     let mut placed: Vec<(f64, f64)> = Vec::new();
     let inside = |lx: f64, ly: f64| {
-        lx > l.x(0.0) + 22.0 && lx < l.x(f.len1) - 22.0 && ly > l.y(f.len2) + 14.0 && ly < l.y(0.0) - 6.0
+        lx > l.x(0.0) + 22.0
+            && lx < l.x(f.len1) - 22.0
+            && ly > l.y(f.len2) + 14.0
+            && ly < l.y(0.0) - 6.0
     };
     for (lx, ly, t) in labels {
         let crowded = placed
@@ -500,7 +538,14 @@ pub(crate) fn colour_legend_labelled(
     for (t, text) in ticks {
         let yy = top + h * (1.0 - t / top_value);
         svg.line(lx + lw, yy, lx + lw + 4.0, yy, "#333", 1.0);
-        svg.text(lx + lw + 7.0, yy + 5.0, text, TICK_PX, Anchor::Start, "#333");
+        svg.text(
+            lx + lw + 7.0,
+            yy + 5.0,
+            text,
+            TICK_PX,
+            Anchor::Start,
+            "#333",
+        );
     }
     svg.text(lx, top - 12.0, unit, NAME_PX, Anchor::Start, "#222");
 }
@@ -552,7 +597,13 @@ pub fn false_colour_svg(
     svg.png_image(l.x(0.0), l.y(f.len2), gw, gh, &png);
     plan_axes(&mut svg, f, &l);
     clip_to(&mut svg, "false-colour", &l);
-    overlay(&mut svg, f, (markers, outlines), &l, ("false-colour", "#ffffff"));
+    overlay(
+        &mut svg,
+        f,
+        (markers, outlines),
+        &l,
+        ("false-colour", "#ffffff"),
+    );
     svg.raw("</g>");
     svg.rect(l.left, l.top, l.plot_w, l.plot_h, "none", Some("#333"), 1.0);
     let lx = l.left + l.plot_w + 30.0;
@@ -563,8 +614,15 @@ pub fn false_colour_svg(
     } else {
         "white outlines: surfaces; "
     };
+    let lights = if markers.is_empty() {
+        ""
+    } else {
+        "lights: outlines of luminous areas, ⊕ point-like"
+    };
     let lines = [
-        format!("{surfaces}lights: outlines of luminous areas, ⊕ point-like"),
+        format!("{surfaces}{lights}")
+            .trim_end_matches("; ")
+            .to_string(),
         crate::rooms::legend(f.rooms, f.tasks),
     ];
     notes(&mut svg, &l, by, &lines);

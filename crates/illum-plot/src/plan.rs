@@ -111,7 +111,14 @@ impl Plan {
             "red: luminous areas, ⊕ point-like lights",
         ];
         for (k, t) in legend.iter().enumerate() {
-            svg.text(left, top + ph + 52.0 + 17.0 * k as f64, t, 12.0, Anchor::Start, "#444");
+            svg.text(
+                left,
+                top + ph + 52.0 + 17.0 * k as f64,
+                t,
+                12.0,
+                Anchor::Start,
+                "#444",
+            );
         }
         Ok(svg.finish())
     }

@@ -101,7 +101,14 @@ pub(crate) fn draw(
                     svg.polyline(&p, "#ffffff", 2.0);
                 }
             } else {
-                haloed(svg, &p, true, OPENING_COLOUR, 3.0, if *glazed { "" } else { "7 4" });
+                haloed(
+                    svg,
+                    &p,
+                    true,
+                    OPENING_COLOUR,
+                    3.0,
+                    if *glazed { "" } else { "7 4" },
+                );
             }
         }
     }
@@ -115,7 +122,14 @@ pub(crate) fn draw(
                 .fold((x0, y0), |(mx, my), &(x, y)| (mx.min(x), my.min(y)));
             let w = 7.8 * t.label.chars().count() as f64 + 8.0;
             svg.rect(lx + 3.0, ly + 4.0, w, 18.0, "#ffffff", None, 0.0);
-            svg.text(lx + 7.0, ly + 18.0, &t.label, 13.0, Anchor::Start, TASK_COLOUR);
+            svg.text(
+                lx + 7.0,
+                ly + 18.0,
+                &t.label,
+                13.0,
+                Anchor::Start,
+                TASK_COLOUR,
+            );
         }
     }
 }
@@ -126,8 +140,21 @@ pub(crate) fn legend(rooms: &[PlanRoom], tasks: &[PlanTask]) -> String {
     if !rooms.is_empty() {
         parts.push("black: the room's walls".to_string());
     }
-    if rooms.iter().any(|r| !r.openings.is_empty()) {
-        parts.push("blue: openings (white centre line: glazed; dashed: skylight without glass)".into());
+    let openings: Vec<&(Vec<(f64, f64)>, bool)> = rooms.iter().flat_map(|r| &r.openings).collect();
+    if !openings.is_empty() {
+        let mut kinds = Vec::new();
+        if openings.iter().any(|o| o.0.len() == 2 && o.1) {
+            kinds.push("white centre line: glazed");
+        }
+        if openings.iter().any(|o| o.0.len() > 2) {
+            kinds.push("outlines: skylights, dashed without glass");
+        }
+        let kinds = if kinds.is_empty() {
+            String::new()
+        } else {
+            format!(" ({})", kinds.join("; "))
+        };
+        parts.push(format!("blue: openings{kinds}"));
     }
     if !tasks.is_empty() {
         let bands = tasks.iter().any(|t| !t.surrounding.is_empty());

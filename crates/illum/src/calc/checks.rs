@@ -593,7 +593,8 @@ mod tests {
     fn near_field_warnings_of_an_array_are_grouped() {
         let dir = std::env::temp_dir().join(format!("illum-near-{}", std::process::id()));
         std::fs::create_dir_all(&dir).unwrap();
-        let ies = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../../examples/downlight.ies");
+        let ies =
+            std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../../examples/downlight.ies");
         let toml = format!(
             "[[array]]\nname = \"DL\"\nfile = {ies:?}\ncorner = [1.0, 1.0, 1.1]\ncount = [3, 2]\nspacing = [2.0, 2.0]\n[[light]]\nname = \"lone\"\ntype = \"luminaire\"\nfile = {ies:?}\nposition = [5.5, 3.5, 1.1]\n[[grid]]\nname = \"g\"\ncorner = [0.0, 0.0, 0.8]\nedge1 = [6.0, 0.0, 0.0]\nedge2 = [0.0, 4.0, 0.0]\nspacing = 0.1\n"
         );
@@ -603,7 +604,10 @@ mod tests {
         let w = near_field_warnings(&scene);
         std::fs::remove_dir_all(&dir).unwrap();
         assert_eq!(w.len(), 2, "{w:#?}");
-        let array = w.iter().find(|m| m.starts_with("array DL")).expect("the array's warning");
+        let array = w
+            .iter()
+            .find(|m| m.starts_with("array DL"))
+            .expect("the array's warning");
         assert!(
             array.starts_with("array DL: 6 of its 6 luminaires (DL 1,1 … DL 3,2) are closer than 5 × their largest luminous dimension (0.75 m)"),
             "{array}"
@@ -614,6 +618,9 @@ mod tests {
         let dl = scene.lights.iter().find(|l| l.name == "DL 1,1").unwrap();
         let one = near_receivers(&scene, dl.light.as_ref()).unwrap().0;
         assert!(one > 0);
-        assert!(array.contains(&format!("({} receivers in all", 6 * one)), "{array}");
+        assert!(
+            array.contains(&format!("({} receivers in all", 6 * one)),
+            "{array}"
+        );
     }
 }

@@ -4,15 +4,15 @@
 use crate::error::{CliError, CliResult};
 use crate::output;
 use illum::calc::{GridResults, Prepared, Results};
+use illum::compliance::en12464::{BACKGROUND_WIDTH_M, SURROUNDING_WIDTH_M};
 use illum::geometry::{convex_hull_2d, DVec3};
 use illum::illuminance::CalcGrid;
 use illum::light::{DiskLight, Light, SphereLight};
 use illum::scene::Scene;
 use illum::units::format_number;
-use illum::compliance::en12464::{BACKGROUND_WIDTH_M, SURROUNDING_WIDTH_M};
 use illum_plot::contour::{
-    false_colour_svg, isolux_svg, rotate_quarter, surfaces_svg, Axis, Field, PlanMarker,
-    PlanRoom, PlanTask, SurfaceScale, DF_LEVELS_PERCENT,
+    false_colour_svg, isolux_svg, rotate_quarter, surfaces_svg, Axis, Field, PlanMarker, PlanRoom,
+    PlanTask, SurfaceScale, DF_LEVELS_PERCENT,
 };
 use illum_plot::{encode, ImageFormat};
 use std::collections::HashSet;
@@ -157,7 +157,10 @@ fn rooms_on(scene: &Scene, g: &CalcGrid) -> Vec<PlanRoom> {
         })
         .filter(|r| {
             let (lo, hi) = r.floor.iter().fold(
-                ((f64::INFINITY, f64::INFINITY), (f64::NEG_INFINITY, f64::NEG_INFINITY)),
+                (
+                    (f64::INFINITY, f64::INFINITY),
+                    (f64::NEG_INFINITY, f64::NEG_INFINITY),
+                ),
                 |(lo, hi), &(u, v)| ((lo.0.min(u), lo.1.min(v)), (hi.0.max(u), hi.1.max(v))),
             );
             lo.0 < l1 && hi.0 > 0.0 && lo.1 < l2 && hi.1 > 0.0
@@ -185,26 +188,34 @@ fn tasks_on(scene: &Scene, g: &CalcGrid) -> Vec<PlanTask> {
         [c, c + a, c + a + b, c + b].map(uv).to_vec()
     };
     let c = &scene.compliance;
-    let tasks = c.tasks.iter().filter(|t| near(t.corner, t.edge1, t.edge2)).map(|t| {
-        let band = |d: f64| {
-            if t.bands {
-                rect(t.corner, t.edge1, t.edge2, d)
-            } else {
-                Vec::new()
+    let tasks = c
+        .tasks
+        .iter()
+        .filter(|t| near(t.corner, t.edge1, t.edge2))
+        .map(|t| {
+            let band = |d: f64| {
+                if t.bands {
+                    rect(t.corner, t.edge1, t.edge2, d)
+                } else {
+                    Vec::new()
+                }
+            };
+            PlanTask {
+                label: t.name.clone(),
+                area: rect(t.corner, t.edge1, t.edge2, 0.0),
+                surrounding: band(SURROUNDING_WIDTH_M),
+                background: band(SURROUNDING_WIDTH_M + BACKGROUND_WIDTH_M),
             }
-        };
-        PlanTask {
-            label: t.name.clone(),
-            area: rect(t.corner, t.edge1, t.edge2, 0.0),
-            surrounding: band(SURROUNDING_WIDTH_M),
-            background: band(SURROUNDING_WIDTH_M + BACKGROUND_WIDTH_M),
-        }
-    });
-    let panic = c.anti_panic.iter().filter(|a| near(a.corner, a.edge1, a.edge2)).map(|a| PlanTask {
-        label: a.name.clone(),
-        area: rect(a.corner, a.edge1, a.edge2, 0.0),
-        ..PlanTask::default()
-    });
+        });
+    let panic = c
+        .anti_panic
+        .iter()
+        .filter(|a| near(a.corner, a.edge1, a.edge2))
+        .map(|a| PlanTask {
+            label: a.name.clone(),
+            area: rect(a.corner, a.edge1, a.edge2, 0.0),
+            ..PlanTask::default()
+        });
     tasks.chain(panic).collect()
 }
 
@@ -449,7 +460,11 @@ impl Oriented {
             .into_iter()
             .map(|r| PlanRoom {
                 floor: turn(r.floor),
-                openings: r.openings.into_iter().map(|(o, gl)| (turn(o), gl)).collect(),
+                openings: r
+                    .openings
+                    .into_iter()
+                    .map(|(o, gl)| (turn(o), gl))
+                    .collect(),
             })
             .collect();
         self.tasks = tasks_on(scene, g)
@@ -559,4 +574,78 @@ pub(crate) fn plans(
     let fc = false_colour_svg(&field, &title, &unit, m, l).map_err(CliError::input)?;
     let png = encode(&fc, ImageFormat::Png).map_err(CliError::input)?;
     Ok((iso, png))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn example(name: &str) -> Scene {
+        let p = Path::new(env!("CARGO_MANIFEST_DIR"))
+            .join("../../examples")
+            .join(name);
+        illum::scene::load(&p).unwrap()
+    }
+
+    fn close(a: &[(f64, f64)], b: &[(f64, f64)]) -> bool {
+        a.len() == b.len()
+            && a.iter()
+                .zip(b)
+                .all(|(p, q)| (p.0 - q.0).abs() < 1e-12 && (p.1 - q.1).abs() < 1e-12)
+    }
+
+    /// The daylight example's work plane (x 0.25–5.75, y 0.25–3.75 m) gets the room's floor
+    /// (0–6 × 0–4 m) and its window (x 1.5–4.5 m on the south wall, y = 0) in its own (u, v):
+    /// 0.25 m less in both.
+    #[test]
+    fn the_daylight_plan_draws_the_room_and_its_window() {
+        let scene = example("daylight.toml");
+        let g = &scene.grids[0];
+        let rooms = rooms_on(&scene, g);
+        assert_eq!(rooms.len(), 1);
+        let floor = [(-0.25, -0.25), (5.75, -0.25), (5.75, 3.75), (-0.25, 3.75)];
+        assert!(close(&rooms[0].floor, &floor), "{:?}", rooms[0].floor);
+        assert_eq!(rooms[0].openings.len(), 1);
+        let (window, glazed) = &rooms[0].openings[0];
+        assert!(close(window, &[(1.25, -0.25), (4.25, -0.25)]), "{window:?}");
+        assert!(!glazed, "the example's opening has no pane");
+        let r = illum::calc::run(&scene, &illum::calc::Options::default()).unwrap();
+        let (iso, _) = plans(&scene, g, &r.grids[0], "lx").unwrap();
+        // The window as a thick blue bar, the walls as a black outline.
+        let bar = format!(
+            "stroke=\"{}\" stroke-width=\"9\"",
+            illum_plot::rooms::OPENING_COLOUR
+        );
+        assert!(iso.contains(&bar), "no window bar");
+        assert!(iso.contains(&format!("stroke=\"{}\"", illum_plot::rooms::WALL_COLOUR)));
+    }
+
+    /// The office's `[[task]]` "desk 1" (x 2.2–3.8, y 1.6–2.4 m) is drawn with its 0.5 m
+    /// surrounding and 3.5 m outer background edge on the work plane (corner at the origin).
+    #[test]
+    fn the_office_plan_outlines_the_task_and_its_bands() {
+        let scene = example("office.toml");
+        let k = scene
+            .grids
+            .iter()
+            .position(|g| g.name == "workplane")
+            .unwrap();
+        let g = &scene.grids[k];
+        assert!(g.corner.x.abs() < 1e-12 && g.corner.y.abs() < 1e-12);
+        let tasks = tasks_on(&scene, g);
+        assert_eq!(tasks.len(), 1);
+        let t = &tasks[0];
+        assert_eq!(t.label, "desk 1");
+        let rect = |d: f64| {
+            [
+                (2.2 - d, 1.6 - d),
+                (3.8 + d, 1.6 - d),
+                (3.8 + d, 2.4 + d),
+                (2.2 - d, 2.4 + d),
+            ]
+        };
+        assert!(close(&t.area, &rect(0.0)), "{:?}", t.area);
+        assert!(close(&t.surrounding, &rect(0.5)), "{:?}", t.surrounding);
+        assert!(close(&t.background, &rect(3.5)), "{:?}", t.background);
+    }
 }

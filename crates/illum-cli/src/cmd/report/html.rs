@@ -301,18 +301,32 @@ pub fn plan_of(scene: &Scene) -> Plan {
         push(PlanKind::Grid, &g.name, rect(g.corner, g.edge1, g.edge2));
     }
     for r in &scene.rooms {
-        push(PlanKind::Room, &r.name, r.floor.iter().map(|q| (q.x, q.y)).collect());
+        push(
+            PlanKind::Room,
+            &r.name,
+            r.floor.iter().map(|q| (q.x, q.y)).collect(),
+        );
         for o in &r.openings {
             let label = if o.glazed { "glazed" } else { "open" };
-            push(PlanKind::Opening, label, o.points.iter().map(|q| (q.x, q.y)).collect());
+            push(
+                PlanKind::Opening,
+                label,
+                o.points.iter().map(|q| (q.x, q.y)).collect(),
+            );
         }
     }
     let c = &scene.compliance;
     for t in &c.tasks {
         push(PlanKind::Task, &t.name, rect(t.corner, t.edge1, t.edge2));
         if t.bands {
-            for d in [SURROUNDING_WIDTH_M, SURROUNDING_WIDTH_M + BACKGROUND_WIDTH_M] {
-                let (u, v) = (t.edge1.normalize_or_zero() * d, t.edge2.normalize_or_zero() * d);
+            for d in [
+                SURROUNDING_WIDTH_M,
+                SURROUNDING_WIDTH_M + BACKGROUND_WIDTH_M,
+            ] {
+                let (u, v) = (
+                    t.edge1.normalize_or_zero() * d,
+                    t.edge2.normalize_or_zero() * d,
+                );
                 let band = rect(t.corner - u - v, t.edge1 + 2.0 * u, t.edge2 + 2.0 * v);
                 push(PlanKind::TaskBand, "", band);
             }

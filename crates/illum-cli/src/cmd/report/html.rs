@@ -696,7 +696,8 @@ mod tests {
             })
             .collect();
         assert_eq!(polygons.len(), 2, "two luminous areas");
-        let scale = (900.0 - 80.0) / (6.0 * 1.04);
+        // The plot area: 900 px less the 70 px left and 20 px right margins.
+        let scale = (900.0 - 90.0) / (6.0 * 1.04);
         let long = side(polygons[0][0], polygons[0][1]);
         assert!(
             (long - 1.2 * scale).abs() < 0.05,

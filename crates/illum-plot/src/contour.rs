@@ -340,7 +340,8 @@ fn clip_to(svg: &mut Svg, id: &str, l: &Layout) {
 fn overlay(
     svg: &mut Svg,
     f: &Field,
-    (markers, outlines): (&[PlanMarker], &[Vec<(f64, f64)>]),
+    markers: &[PlanMarker],
+    outlines: &[Vec<(f64, f64)>],
     l: &Layout,
     (id, colour): (&str, &str),
 ) {
@@ -441,7 +442,7 @@ pub fn isolux_svg(
             }
         }
     }
-    overlay(&mut svg, f, (markers, outlines), &l, ("plan", "#555"));
+    overlay(&mut svg, f, markers, outlines, &l, ("plan", "#555"));
     isoline_labels(&mut svg, f, &l, labels);
     svg.raw("</g>");
     svg.rect(l.left, l.top, l.plot_w, l.plot_h, "none", Some("#333"), 1.2);
@@ -600,7 +601,8 @@ pub fn false_colour_svg(
     overlay(
         &mut svg,
         f,
-        (markers, outlines),
+        markers,
+        outlines,
         &l,
         ("false-colour", "#ffffff"),
     );

@@ -55,10 +55,15 @@ pub struct Plan {
 }
 
 impl Plan {
-    /// The bounds of every item, m: ((x0, y0), (x1, y1)), with a margin of 2 % (at least
+    /// The bounds of every item but task bands (a 3 m background reaches far past the
+    /// walls and is clipped), m: ((x0, y0), (x1, y1)), with a margin of 2 % (at least
     /// 0.1 m) so that outlines on the border stay visible.
     fn bounds(&self) -> Option<((f64, f64), (f64, f64))> {
-        let mut pts = self.items.iter().flat_map(|i| i.points.iter().copied());
+        let mut pts = self
+            .items
+            .iter()
+            .filter(|i| i.kind != PlanKind::TaskBand)
+            .flat_map(|i| i.points.iter().copied());
         let first = pts.next()?;
         let (lo, hi) = pts.fold((first, first), |(lo, hi), p| {
             (
@@ -317,6 +322,32 @@ mod tests {
         // The linear light is a line, not a marker.
         assert!(svg.contains("stroke=\"#c00000\" stroke-width=\"4\""));
         crate::encode(&svg, crate::ImageFormat::Png).unwrap();
+    }
+
+    /// A task's 3 m background band does not widen the plan (it is clipped); a window is
+    /// a thick blue bar, a glazed one with its white centre line.
+    #[test]
+    fn task_bands_leave_the_bounds_and_openings_are_bars() {
+        let room = [(0.0, 0.0), (6.0, 0.0), (6.0, 4.0), (0.0, 4.0)];
+        let plan = Plan {
+            title: "t".into(),
+            items: vec![
+                item(PlanKind::Room, "room", &room),
+                item(PlanKind::Opening, "glazed", &[(1.5, 0.0), (4.5, 0.0)]),
+                item(
+                    PlanKind::TaskBand,
+                    "",
+                    &[(-3.0, -3.0), (9.0, -3.0), (9.0, 7.0), (-3.0, 7.0)],
+                ),
+            ],
+        };
+        let ((x0, y0), (x1, y1)) = plan.bounds().unwrap();
+        let m = 0.12;
+        assert!((x0 + m).abs() < 1e-12 && (y0 + m).abs() < 1e-12);
+        assert!((x1 - 6.0 - m).abs() < 1e-12 && (y1 - 4.0 - m).abs() < 1e-12);
+        let svg = plan.to_svg(900.0).unwrap();
+        assert!(svg.contains("stroke=\"#1565c0\" stroke-width=\"9\""));
+        assert!(svg.contains("stroke=\"#ffffff\" stroke-width=\"2\""));
     }
 
     #[test]

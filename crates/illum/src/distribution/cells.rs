@@ -71,6 +71,43 @@ impl BinnedAxis {
         }
         Some((i, ((v - x[i]) * self.inv_width[i]).clamp(0.0, 1.0)))
     }
+
+    /// [`Self::locate`] trying the cell `guess` first (the cell of a nearby angle, as along a
+    /// row of receivers), and leaving the cell found in it. The guess is taken only when it
+    /// is the one cell `locate` can return (x[i] ≤ v < x[i+1], or the first or last cell
+    /// for angles beyond the nodes), so the result is `locate`'s, bit for bit.
+    #[inline(always)]
+    fn locate_from(&self, v: f64, guess: &mut usize) -> Option<(usize, f64)> {
+        let x = &self.x;
+        let n = x.len();
+        let top = n - 2;
+        let (first, last) = (x[0], x[n - 1]);
+        if !(v >= first - 1e-12 && v <= last + 1e-12) {
+            return None;
+        }
+        if v >= last {
+            return Some((top, 1.0));
+        }
+        let g = *guess;
+        if g <= top && (g == 0 || v >= x[g]) && (g == top || v < x[g + 1]) {
+            return Some((g, ((v - x[g]) * self.inv_width[g]).clamp(0.0, 1.0)));
+        }
+        let found = self.locate(v);
+        if let Some((i, _)) = found {
+            *guess = i;
+        }
+        found
+    }
+}
+
+/// The cells of the last lookup of [`CellTable::intensity_near`]: a starting guess for the
+/// next one.
+#[derive(Clone, Copy, Debug, Default)]
+pub struct CellHint {
+    /// C cell index.
+    c: usize,
+    /// γ cell index.
+    gamma: usize,
 }
 
 /// A type C intensity table for fast lookups: the unfolded table of a
@@ -129,6 +166,32 @@ impl CellTable {
             c_deg.rem_euclid(360.0)
         };
         let Some((i, th)) = axis.locate(c) else {
+            return 0.0;
+        };
+        let q = &self.quads[i * self.gamma_cells + j];
+        lerp(lerp(q[0], q[1], tv), lerp(q[2], q[3], tv), th)
+    }
+
+    /// [`Self::intensity`] (the same bits) starting from the cells of the previous lookup
+    /// in `hint`, and leaving this lookup's cells there: along a row of receivers the
+    /// angles change smoothly, so the cell is most often the previous one and no bin or
+    /// search is needed.
+    #[inline(always)]
+    pub fn intensity_near(&self, c_deg: f64, gamma_deg: f64, hint: &mut CellHint) -> f64 {
+        let Some((j, tv)) = self.gamma.locate_from(gamma_deg, &mut hint.gamma) else {
+            return 0.0;
+        };
+        let lerp = |a: f64, b: f64, t: f64| a * (1.0 - t) + b * t;
+        let Some(axis) = &self.c else {
+            let q = &self.quads[j];
+            return lerp(q[0], q[1], tv);
+        };
+        let c = if (0.0..360.0).contains(&c_deg) {
+            c_deg
+        } else {
+            c_deg.rem_euclid(360.0)
+        };
+        let Some((i, th)) = axis.locate_from(c, &mut hint.c) else {
             return 0.0;
         };
         let q = &self.quads[i * self.gamma_cells + j];

@@ -9,7 +9,7 @@
 //! rule), where the far-field assumption fails.
 
 use super::Light;
-use crate::distribution::{CellTable, IntensityDistribution, PhotometricType, Symmetry};
+use crate::distribution::{CellHint, CellTable, IntensityDistribution, PhotometricType, Symmetry};
 use crate::fastmath;
 use crate::geometry::Frame;
 use crate::photometry::Luminaire;
@@ -257,15 +257,31 @@ struct RowKernel {
     cells: CellTable,
 }
 
-/// The smallest and largest of `v` (NaN entries are passed over).
+/// The smallest and largest of `v` (NaN entries are passed over; a NaN first entry stays).
+/// Four running extremes side by side (they vectorise), then combined: the same values as
+/// one pass.
 #[inline(always)]
 fn span(v: &[f64]) -> (f64, f64) {
-    let (mut lo, mut hi) = (v[0], v[0]);
-    for &a in v {
-        lo = if a < lo { a } else { lo };
-        hi = if a > hi { a } else { hi };
+    let (mut lo, mut hi) = ([v[0]; 4], [v[0]; 4]);
+    let mut fold = |k: usize, a: f64| {
+        lo[k] = if a < lo[k] { a } else { lo[k] };
+        hi[k] = if a > hi[k] { a } else { hi[k] };
+    };
+    let quads = v.chunks_exact(4);
+    for (k, &a) in quads.remainder().iter().enumerate() {
+        fold(k, a);
     }
-    (lo, hi)
+    for q in quads {
+        for (k, &a) in q.iter().enumerate() {
+            fold(k, a);
+        }
+    }
+    let (mut l, mut h) = (lo[0], hi[0]);
+    for k in 1..4 {
+        l = if lo[k] < l { lo[k] } else { l };
+        h = if hi[k] > h { hi[k] } else { h };
+    }
+    (l, h)
 }
 
 impl LuminaireLight {
@@ -320,6 +336,8 @@ fn far_field_row(
     let mut cs = [0.0; BLOCK];
     let mut gs = [0.0; BLOCK];
     let n_len = n.length();
+    // The cells of the last lookup: along a row the next receiver's are most often the same.
+    let mut hint = CellHint::default();
     for (pb, ob) in points.chunks(BLOCK).zip(out.chunks_mut(BLOCK)) {
         let m = pb.len();
         for (i, p) in pb.iter().enumerate() {
@@ -342,7 +360,7 @@ fn far_field_row(
         }
         for i in 0..m {
             if w[i] != 0.0 {
-                ob[i] += w[i] * cells.intensity(cs[i], gs[i]);
+                ob[i] += w[i] * cells.intensity_near(cs[i], gs[i], &mut hint);
             }
         }
     }

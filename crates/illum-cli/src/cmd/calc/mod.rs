@@ -77,8 +77,13 @@ pub fn run(a: &CalcArgs) -> CliResult {
     });
     bar.finish();
     let (prepared, results) = computed.map_err(calc_error)?;
-    let json_text =
-        serde_json::to_string(&results).map_err(|e| CliError::input(e.to_string()))? + "\n";
+    // The document is formatted only when something writes it (formatting a large grid's
+    // values is a noticeable part of a run).
+    let json_text = if a.json.is_some() || a.out.is_some() {
+        serde_json::to_string(&results).map_err(|e| CliError::input(e.to_string()))? + "\n"
+    } else {
+        String::new()
+    };
     // The human summary goes to stdout unless stdout carries the JSON.
     if a.json.as_deref() != Some("-") {
         output::print_str(&summary::summary(&scene, &results))?;

@@ -3,7 +3,7 @@
 //! photometric files of the shared corpus (`../shared/photometry`; under CI its absence is a
 //! failure) and the bundled ones.
 
-use illum::distribution::{IntensityDistribution, PhotometricType};
+use illum::distribution::{CellHint, IntensityDistribution, PhotometricType};
 use illum::geometry::DVec3;
 use illum::light::{Light, LuminaireLight};
 use illum::photometry::Luminaire;
@@ -89,12 +89,21 @@ fn cell_table_is_the_grid_interpolant_bit_for_bit() {
         for _ in 0..20_000 {
             angles.push((-30.0 + 430.0 * next(), -1.0 + 182.0 * next()));
         }
+        // `intensity_near` with the hint left by the previous lookup: in the order above
+        // (neighbours, mostly the same cell) and in the random part (jumps, a wrong guess).
+        let mut hint = CellHint::default();
         for (h, v) in angles {
             let (a, b) = (t.intensity(h, v), g.intensity_hv(h, v));
             assert_eq!(
                 a.to_bits(),
                 b.to_bits(),
                 "{name} at C {h}°, γ {v}°: {a} vs {b}"
+            );
+            let near = t.intensity_near(h, v, &mut hint);
+            assert_eq!(
+                near.to_bits(),
+                b.to_bits(),
+                "{name} at C {h}°, γ {v}° from the previous cell: {near} vs {b}"
             );
         }
     }

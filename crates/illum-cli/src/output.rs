@@ -485,6 +485,57 @@ fn write_set_with(
     Ok(())
 }
 
+/// A file written piece by piece, whole or not at all (the annual command's hourly
+/// matrices): into a temporary beside `path` (removed on an error, a drop or a signal),
+/// renamed over `path` by [`Streamed::commit`]; an existing file is replaced.
+pub struct Streamed {
+    tmp: Temporary,
+    file: BufWriter<File>,
+    path: PathBuf,
+}
+
+impl Streamed {
+    /// Starts the temporary of `path` (refused when `path` is one of `inputs`).
+    pub fn create(path: &Path, inputs: &[&Path]) -> CliResult<Streamed> {
+        refuse(path, true, inputs)?;
+        let dir = parent_dir(path);
+        let name = file_name(path);
+        remove_stale_temporaries(&dir, &name);
+        let tmp = Temporary::new(dir.join(format!(".{name}.{}.tmp", std::process::id())));
+        let file = File::create(&tmp.path).map_err(|e| Streamed::fail(path, e))?;
+        Ok(Streamed {
+            tmp,
+            file: BufWriter::with_capacity(1 << 20, file),
+            path: path.to_path_buf(),
+        })
+    }
+
+    fn fail(path: &Path, e: io::Error) -> CliError {
+        CliError::input(format!("cannot write {}: {e}", path.display()))
+    }
+
+    /// Appends `bytes`.
+    pub fn write(&mut self, bytes: &[u8]) -> CliResult {
+        self.file
+            .write_all(bytes)
+            .map_err(|e| Streamed::fail(&self.path, e))
+    }
+
+    /// Flushes and syncs the temporary and renames it over the target.
+    pub fn commit(self) -> CliResult {
+        let Streamed { tmp, file, path } = self;
+        let f = file
+            .into_inner()
+            .map_err(|e| Streamed::fail(&path, e.into_error()))?;
+        f.sync_all().map_err(|e| Streamed::fail(&path, e))?;
+        if let Some(old) = fs::metadata(&path).ok().filter(|m| m.is_file()) {
+            fs::set_permissions(&tmp.path, old.permissions()).map_err(|e| Streamed::fail(&path, e))?;
+        }
+        drop(f);
+        commit(tmp, &path)
+    }
+}
+
 /// An advisory lock on a result directory, held until dropped (see the module docs).
 #[derive(Debug)]
 pub struct DirLock {

@@ -439,3 +439,49 @@ impl AnnualPrepared {
         }
     }
 }
+
+impl AnnualPrepared {
+    /// Per record (hour) of the weather file, how many of the `sensors` (indices) get a
+    /// direct-sun illuminance above `threshold_lx`, the value compared as
+    /// [`Hourly::direct_sun`] holds it (f32): the LM-83 shading rule's counts without the
+    /// hourly matrices (the sun part of [`AnnualPrepared::illuminance`], the same bits).
+    /// Added for the streamed results (`results.rs`).
+    pub fn direct_sun_counts(
+        &self,
+        sensors: &[usize],
+        threshold_lx: f64,
+    ) -> Result<Vec<usize>, AnnualError> {
+        let count = self.sensors.len();
+        if let Some(&s) = sensors.iter().find(|&&s| s >= count) {
+            return Err(AnnualError::Range {
+                start: s,
+                end: s + 1,
+                count,
+            });
+        }
+        let nh = self.hours.len();
+        let above = |mut c: Vec<usize>, &s: &usize| {
+            let r = &self.sensors[s];
+            for h in &self.lit {
+                let Some(sun) = &h.sun else { continue };
+                // The visibility is at most 1: no ray where the free disk stays below.
+                use crate::light::Light;
+                if f64::from(sun.illuminance(r.position, r.normal) as f32) <= threshold_lx {
+                    continue;
+                }
+                c[h.record] += usize::from(f64::from(self.sun_direct(sun, r) as f32) > threshold_lx);
+            }
+            c
+        };
+        Ok(sensors
+            .par_iter()
+            .fold(|| vec![0; nh], above)
+            .reduce(
+                || vec![0; nh],
+                |mut a, b| {
+                    a.iter_mut().zip(&b).for_each(|(x, y)| *x += y);
+                    a
+                },
+            ))
+    }
+}

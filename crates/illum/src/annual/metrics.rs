@@ -142,17 +142,7 @@ impl<'a, T: Copy + Into<f64>> HourlyMatrix<'a, T> {
     }
 
     fn check_mask(&self, mask: &[bool], what: &'static str) -> Result<usize, MetricsError> {
-        if mask.len() != self.hours {
-            return Err(MetricsError::Mask {
-                what,
-                len: mask.len(),
-                hours: self.hours,
-            });
-        }
-        match mask.iter().filter(|&&m| m).count() {
-            0 => Err(MetricsError::NoHours(what)),
-            n => Ok(n),
-        }
+        mask_hours(mask, self.hours, what)
     }
 
     /// Per sensor, `add` folded over the values of the masked hours.
@@ -171,6 +161,21 @@ impl<'a, T: Copy + Into<f64>> HourlyMatrix<'a, T> {
                     .fold(zero, |acc, (&v, _)| add(acc, v.into()))
             })
             .collect()
+    }
+}
+
+/// The hours selected by `mask`, checked against the matrix's `hours` (none selected: an error).
+fn mask_hours(mask: &[bool], hours: usize, what: &'static str) -> Result<usize, MetricsError> {
+    if mask.len() != hours {
+        return Err(MetricsError::Mask {
+            what,
+            len: mask.len(),
+            hours,
+        });
+    }
+    match mask.iter().filter(|&&m| m).count() {
+        0 => Err(MetricsError::NoHours(what)),
+        n => Ok(n),
     }
 }
 
@@ -357,13 +362,21 @@ pub fn lm83_shade_closed<T: Copy + Into<f64>>(
     threshold_lx: f64,
     sensor_percent: f64,
 ) -> Vec<bool> {
-    (0..direct.hours)
+    let lit: Vec<usize> = (0..direct.hours)
         .map(|h| {
-            let lit = (0..direct.sensors)
+            (0..direct.sensors)
                 .filter(|&s| direct.get(s, h) > threshold_lx)
-                .count();
-            100.0 * lit as f64 > sensor_percent * direct.sensors as f64
+                .count()
         })
+        .collect();
+    lm83_closed_from_counts(&lit, direct.sensors, sensor_percent)
+}
+
+/// [`lm83_shade_closed`] from its counts: per hour, `lit[h]` of the `sensors` have direct
+/// sun above the threshold; closed when that is more than `sensor_percent` % of them.
+pub fn lm83_closed_from_counts(lit: &[usize], sensors: usize, sensor_percent: f64) -> Vec<bool> {
+    lit.iter()
+        .map(|&l| 100.0 * l as f64 > sensor_percent * sensors as f64)
         .collect()
 }
 
@@ -393,15 +406,26 @@ pub fn en17037<T: Copy + Into<f64>>(
     target_lx: f64,
     plane_percent: f64,
 ) -> Result<En17037Check, MetricsError> {
+    let lit: Vec<usize> = (0..m.hours)
+        .map(|h| (0..m.sensors).filter(|&s| m.get(s, h) >= target_lx).count())
+        .collect();
+    en17037_from_counts(&lit, m.sensors, daylight, target_lx, plane_percent)
+}
+
+/// [`en17037`] from its counts: per hour, `lit[h]` of the `sensors` have E ≥ `target_lx`.
+fn en17037_from_counts(
+    lit: &[usize],
+    sensors: usize,
+    daylight: &[bool],
+    target_lx: f64,
+    plane_percent: f64,
+) -> Result<En17037Check, MetricsError> {
     positive("the EN 17037 target", target_lx)?;
     percent("the EN 17037 plane fraction", plane_percent)?;
-    let n = m.check_mask(daylight, "daylight")?;
-    let hours_met = (0..m.hours)
+    let n = mask_hours(daylight, lit.len(), "daylight")?;
+    let hours_met = (0..lit.len())
         .filter(|&h| daylight[h])
-        .filter(|&h| {
-            let lit = (0..m.sensors).filter(|&s| m.get(s, h) >= target_lx).count();
-            100.0 * lit as f64 >= plane_percent * m.sensors as f64
-        })
+        .filter(|&h| 100.0 * lit[h] as f64 >= plane_percent * sensors as f64)
         .count();
     Ok(En17037Check {
         target_lx,
@@ -440,20 +464,81 @@ pub fn en17037_level<T: Copy + Into<f64>>(
     m: &HourlyMatrix<T>,
     daylight: &[bool],
 ) -> Result<Option<En17037Level>, MetricsError> {
-    let mut best = None;
-    for level in [
-        En17037Level::Minimum,
-        En17037Level::Medium,
-        En17037Level::High,
-    ] {
-        for (lx, plane) in level.targets() {
-            if !en17037(m, daylight, lx, plane)?.passes {
-                return Ok(best);
+    let mut tally = En17037Tally::new(m.hours);
+    tally.add(m, &vec![true; m.sensors])?;
+    tally.level(daylight)
+}
+
+/// The illuminances EN 17037's levels check, lx (see [`En17037Level::targets`]).
+const EN17037_TARGETS_LX: [f64; 4] = [100.0, 300.0, 500.0, 750.0];
+
+/// The counts behind [`en17037_level`], gathered a slab of sensors at a time: per hour, the
+/// sensors reaching each of the levels' illuminances (memory: 4 counts per hour).
+#[derive(Clone, Debug)]
+pub struct En17037Tally {
+    sensors: usize,
+    /// Per target of [`EN17037_TARGETS_LX`], per hour.
+    lit: [Vec<usize>; 4],
+}
+
+impl En17037Tally {
+    /// No sensor yet, `hours` hours.
+    pub fn new(hours: usize) -> En17037Tally {
+        En17037Tally {
+            sensors: 0,
+            lit: std::array::from_fn(|_| vec![0; hours]),
+        }
+    }
+
+    /// Counts the rows of `m` whose flag in `counted` is set.
+    pub fn add<T: Copy + Into<f64>>(
+        &mut self,
+        m: &HourlyMatrix<T>,
+        counted: &[bool],
+    ) -> Result<(), MetricsError> {
+        if m.hours != self.lit[0].len() || counted.len() != m.sensors {
+            return Err(MetricsError::Parameter(format!(
+                "a {} × {} slab ({} flags) added to an EN 17037 tally of {} hours",
+                m.sensors,
+                m.hours,
+                counted.len(),
+                self.lit[0].len()
+            )));
+        }
+        for s in (0..m.sensors).filter(|&s| counted[s]) {
+            self.sensors += 1;
+            for (h, &e) in m.row(s).iter().enumerate() {
+                let e: f64 = e.into();
+                for (lit, &t) in self.lit.iter_mut().zip(&EN17037_TARGETS_LX) {
+                    lit[h] += usize::from(e >= t);
+                }
             }
         }
-        best = Some(level);
+        Ok(())
     }
-    Ok(best)
+
+    /// The highest level whose two checks both pass over the sensors counted, or `None`.
+    pub fn level(&self, daylight: &[bool]) -> Result<Option<En17037Level>, MetricsError> {
+        let mut best = None;
+        for level in [
+            En17037Level::Minimum,
+            En17037Level::Medium,
+            En17037Level::High,
+        ] {
+            for (lx, plane) in level.targets() {
+                let k = EN17037_TARGETS_LX
+                    .iter()
+                    .position(|&t| t == lx)
+                    .expect("every level's illuminance is a tallied target");
+                let c = en17037_from_counts(&self.lit[k], self.sensors, daylight, lx, plane)?;
+                if !c.passes {
+                    return Ok(best);
+                }
+            }
+            best = Some(level);
+        }
+        Ok(best)
+    }
 }
 
 /// Thresholds of the grid metrics (defaults: LM-83's sDA300/50 % and ASE1000,250h).
@@ -527,55 +612,159 @@ pub fn grid_metrics<T: Copy + Into<f64>>(
     occupied: &[bool],
     o: &Options,
 ) -> Result<GridMetrics, MetricsError> {
-    if let Some(d) = direct {
-        if (d.sensors, d.hours) != (total.sensors, total.hours) {
+    let mut tally = GridTally::new(total.sensors, direct.is_some(), occupied, o)?;
+    let sensors = tally.add(total, direct, occupied, &vec![true; total.sensors])?;
+    tally.finish(name, sensors)
+}
+
+/// [`grid_metrics`] gathered a slab of sensors at a time (the hourly matrix need not be held
+/// whole): [`GridTally::add`] the slabs in sensor order, then [`GridTally::finish`]. The
+/// grid's figures (sDA, ASE, mean DA, UDI) are over the rows flagged as counted; the same
+/// arithmetic in the same order as over the matrix of those rows, so the same bits.
+#[derive(Clone, Debug)]
+pub struct GridTally {
+    options: Options,
+    occupied_hours: usize,
+    /// Sensors the grid's figures are over.
+    sensors: usize,
+    with_direct: bool,
+    added: usize,
+    sda_sensors: usize,
+    ase_sensors: usize,
+    da_sum: f64,
+    udi: UdiPercent,
+}
+
+impl GridTally {
+    /// A tally over `sensors` counted sensors (≥ 1); `with_direct`: the slabs come with their
+    /// direct-sun matrices (ASE and sun hours).
+    pub fn new(
+        sensors: usize,
+        with_direct: bool,
+        occupied: &[bool],
+        o: &Options,
+    ) -> Result<GridTally, MetricsError> {
+        if sensors == 0 {
+            return Err(MetricsError::Parameter(
+                "a grid's figures need at least one sensor".into(),
+            ));
+        }
+        percent("the sDA time fraction", o.sda_time_percent)?;
+        positive("the DA threshold", o.da_threshold_lx)?;
+        Ok(GridTally {
+            options: *o,
+            occupied_hours: occupied.iter().filter(|&&b| b).count(),
+            sensors,
+            with_direct,
+            added: 0,
+            sda_sensors: 0,
+            ase_sensors: 0,
+            da_sum: 0.0,
+            udi: UdiPercent::default(),
+        })
+    }
+
+    /// The next slab of sensors (`total` and, if the tally has them, `direct`, same shape):
+    /// returns every row's [`SensorMetrics`]; the rows whose flag in `counted` is set join the
+    /// grid's figures.
+    pub fn add<T: Copy + Into<f64>>(
+        &mut self,
+        total: &HourlyMatrix<T>,
+        direct: Option<&HourlyMatrix<T>>,
+        occupied: &[bool],
+        counted: &[bool],
+    ) -> Result<Vec<SensorMetrics>, MetricsError> {
+        self.check_slab(total, direct, counted)?;
+        let o = self.options;
+        let n = total.check_mask(occupied, "occupied")?;
+        let da_hours = total.per_sensor(occupied, 0usize, |c, e| {
+            c + usize::from(e >= o.da_threshold_lx)
+        });
+        let cda = continuous_daylight_autonomy(total, occupied, o.da_threshold_lx)?;
+        let udi = useful_daylight_illuminance(total, occupied)?;
+        let mean = mean_illuminance(total, occupied)?;
+        let ase = direct
+            .map(|d| hours_above(d, occupied, o.ase_threshold_lx))
+            .transpose()?;
+        let sun = direct.map(|d| hours_above(d, occupied, 0.0)).transpose()?;
+        let per = self.sensors as f64;
+        let mut out = Vec::with_capacity(total.sensors);
+        for s in 0..total.sensors {
+            let da = 100.0 * da_hours[s] as f64 / n as f64;
+            if counted[s] {
+                self.added += 1;
+                // Compared on counts (c/n ≥ t/100) so that an exact 50 % is not lost.
+                self.sda_sensors +=
+                    usize::from(100.0 * da_hours[s] as f64 >= o.sda_time_percent * n as f64);
+                if let Some(a) = &ase {
+                    self.ase_sensors += usize::from(a[s] as f64 > o.ase_hours);
+                }
+                self.da_sum += da;
+                let u = &udi[s];
+                self.udi.below_100 += u.below_100 / per;
+                self.udi.from_100_to_300 += u.from_100_to_300 / per;
+                self.udi.from_300_to_3000 += u.from_300_to_3000 / per;
+                self.udi.above_3000 += u.above_3000 / per;
+            }
+            out.push(SensorMetrics {
+                da_percent: da,
+                cda_percent: cda[s],
+                udi_percent: udi[s],
+                ase_hours: ase.as_ref().map(|a| a[s]),
+                sun_hours: sun.as_ref().map(|a| a[s]),
+                mean_lx: mean[s],
+            });
+        }
+        Ok(out)
+    }
+
+    fn check_slab<T>(
+        &self,
+        total: &HourlyMatrix<T>,
+        direct: Option<&HourlyMatrix<T>>,
+        counted: &[bool],
+    ) -> Result<(), MetricsError> {
+        if let Some(d) = direct {
+            if (d.sensors, d.hours) != (total.sensors, total.hours) {
+                return Err(MetricsError::Parameter(format!(
+                    "the direct-sun matrix is {} × {}, the total {} × {}",
+                    d.sensors, d.hours, total.sensors, total.hours
+                )));
+            }
+        }
+        if direct.is_some() != self.with_direct || counted.len() != total.sensors {
             return Err(MetricsError::Parameter(format!(
-                "the direct-sun matrix is {} × {}, the total {} × {}",
-                d.sensors, d.hours, total.sensors, total.hours
+                "a slab of {} sensors with {} flags{} added to a grid tally{}",
+                total.sensors,
+                counted.len(),
+                if direct.is_some() { " and direct sun" } else { "" },
+                if self.with_direct { " with direct sun" } else { "" },
             )));
         }
+        Ok(())
     }
-    let da = daylight_autonomy(total, occupied, o.da_threshold_lx)?;
-    let cda = continuous_daylight_autonomy(total, occupied, o.da_threshold_lx)?;
-    let udi = useful_daylight_illuminance(total, occupied)?;
-    let mean = mean_illuminance(total, occupied)?;
-    let ase = direct
-        .map(|d| hours_above(d, occupied, o.ase_threshold_lx))
-        .transpose()?;
-    let sun = direct.map(|d| hours_above(d, occupied, 0.0)).transpose()?;
-    let n = total.sensors as f64;
-    let mut udi_mean = UdiPercent::default();
-    for u in &udi {
-        udi_mean.below_100 += u.below_100 / n;
-        udi_mean.from_100_to_300 += u.from_100_to_300 / n;
-        udi_mean.from_300_to_3000 += u.from_300_to_3000 / n;
-        udi_mean.above_3000 += u.above_3000 / n;
-    }
-    let sensors = (0..total.sensors)
-        .map(|s| SensorMetrics {
-            da_percent: da[s],
-            cda_percent: cda[s],
-            udi_percent: udi[s],
-            ase_hours: ase.as_ref().map(|a| a[s]),
-            sun_hours: sun.as_ref().map(|a| a[s]),
-            mean_lx: mean[s],
+
+    /// The grid's figures, with `sensors` the per-sensor list to report (every row added, in
+    /// order, or any list the caller keeps).
+    pub fn finish(self, name: &str, sensors: Vec<SensorMetrics>) -> Result<GridMetrics, MetricsError> {
+        if self.added != self.sensors {
+            return Err(MetricsError::Parameter(format!(
+                "a grid tally over {} sensors was given {}",
+                self.sensors, self.added
+            )));
+        }
+        let n = self.sensors as f64;
+        Ok(GridMetrics {
+            name: name.to_string(),
+            sda_percent: 100.0 * self.sda_sensors as f64 / n,
+            ase_percent: self
+                .with_direct
+                .then(|| 100.0 * self.ase_sensors as f64 / n),
+            mean_da_percent: self.da_sum / n,
+            udi_percent: self.udi,
+            occupied_hours: self.occupied_hours,
+            options: self.options,
+            sensors,
         })
-        .collect();
-    Ok(GridMetrics {
-        name: name.to_string(),
-        sda_percent: spatial_daylight_autonomy(
-            total,
-            occupied,
-            o.da_threshold_lx,
-            o.sda_time_percent,
-        )?,
-        ase_percent: ase
-            .as_ref()
-            .map(|a| percent_of(a, |&c| c as f64 > o.ase_hours)),
-        mean_da_percent: da.iter().sum::<f64>() / n,
-        udi_percent: udi_mean,
-        occupied_hours: occupied.iter().filter(|&&b| b).count(),
-        options: *o,
-        sensors,
-    })
+    }
 }

@@ -2,7 +2,9 @@
 //! matrices, after the LM-83 shading rule when it is on.
 
 use super::engine::{prepare, AnnualError, AnnualPrepared, Hourly};
-use super::metrics::{self, En17037Level, GridMetrics, HourlyMatrix, SensorMetrics};
+use super::metrics::{
+    self, En17037Level, En17037Tally, GridMetrics, GridTally, HourlyMatrix, SensorMetrics,
+};
 use super::options::AnnualOptions;
 use crate::progress::Progress;
 use crate::scene::Scene;
@@ -104,87 +106,243 @@ pub fn en17037_daylight_hours(hours: &[super::Hour]) -> Vec<bool> {
     mask
 }
 
+/// Sensors per slab of a streamed run ([`AnnualPrepared::stream`]): blocks of 16 for every
+/// thread several times over, at least 512 (a slab's two matrices: 36 MB at 8760 hours).
+fn slab_sensors() -> usize {
+    16 * (4 * rayon::current_num_threads()).max(32)
+}
+
 impl AnnualPrepared {
-    /// `hourly` (all sensors) with the LM-83 shading rule applied per grid or point (a copy;
-    /// unchanged without shading), and the shaded hours of each group.
-    pub fn shaded(&self, hourly: &Hourly) -> (Hourly, Vec<usize>) {
-        let mut out = hourly.clone();
-        let mut counts = vec![0; self.groups().len()];
-        let Some(sh) = self.options().shading else {
-            return (out, counts);
-        };
-        let nh = hourly.hours;
-        for (g, count) in self.groups().iter().zip(&mut counts) {
-            let r = g.sensors.clone();
-            let d = &hourly.direct_sun[r.start * nh..r.end * nh];
-            let Ok(m) = HourlyMatrix::new(d, r.len(), nh) else {
-                continue;
-            };
-            let closed = metrics::lm83_shade_closed(&m, sh.threshold_lx, sh.sensor_percent);
-            *count = closed.iter().filter(|&&c| c).count();
-            let tau = sh.transmittance as f32;
-            for s in r {
-                for (h, _) in closed.iter().enumerate().filter(|(_, &c)| c) {
-                    out.total[s * nh + h] *= tau;
-                    out.direct_sun[s * nh + h] *= tau;
+    /// Per group, the sensors its figures are over: the kept ones (not
+    /// [`super::SensorGroup::excluded`]), or all of them when every one is excluded.
+    fn counted(&self) -> Vec<Vec<bool>> {
+        self.groups()
+            .iter()
+            .map(|g| {
+                if g.excluded.iter().all(|&x| x) || g.excluded.len() != g.sensors.len() {
+                    vec![true; g.sensors.len()]
+                } else {
+                    g.excluded.iter().map(|&x| !x).collect()
                 }
-            }
-        }
-        (out, counts)
+            })
+            .collect()
     }
 
-    /// The results from the hourly values of all sensors (as [`AnnualPrepared::illuminance`]
-    /// over `0..sensor_count()` gives them, or the shards of it put together).
-    pub fn results(&self, scene_name: &str, hourly: &Hourly) -> Result<AnnualResults, AnnualError> {
+    /// Per group, the hours in which the LM-83 rule closes the blinds (`None` without
+    /// shading), counting only the group's counted sensors; `lit(group, sensors)` gives the
+    /// per-hour counts of those sensors above the threshold.
+    fn closed_hours(
+        &self,
+        mut lit: impl FnMut(&[usize], f64) -> Result<Vec<usize>, AnnualError>,
+    ) -> Result<Vec<Option<Vec<bool>>>, AnnualError> {
+        let Some(sh) = self.options().shading else {
+            return Ok(vec![None; self.groups().len()]);
+        };
+        let counted = self.counted();
+        self.groups()
+            .iter()
+            .zip(&counted)
+            .map(|(g, c)| {
+                let kept: Vec<usize> = g.sensors.clone().filter(|&s| c[s - g.sensors.start]).collect();
+                let counts = lit(&kept, sh.threshold_lx)?;
+                Ok(Some(metrics::lm83_closed_from_counts(
+                    &counts,
+                    kept.len(),
+                    sh.sensor_percent,
+                )))
+            })
+            .collect()
+    }
+
+    /// The closed hours from the hourly values of all sensors.
+    fn closed_from(&self, hourly: &Hourly) -> Result<Vec<Option<Vec<bool>>>, AnnualError> {
+        let nh = hourly.hours;
+        self.closed_hours(|kept, threshold| {
+            let mut lit = vec![0; nh];
+            for &s in kept {
+                let row = &hourly.direct_sun[(s - hourly.sensors.start) * nh..][..nh];
+                for (l, &e) in lit.iter_mut().zip(row) {
+                    *l += usize::from(f64::from(e) > threshold);
+                }
+            }
+            Ok(lit)
+        })
+    }
+
+    /// `hourly` (all sensors) with the LM-83 shading rule applied per grid or point (a copy;
+    /// unchanged without shading), and the shaded hours of each group. The rule counts the
+    /// sensors a grid's figures are over (not those excluded).
+    pub fn shaded(&self, hourly: &Hourly) -> Result<(Hourly, Vec<usize>), AnnualError> {
+        self.check_whole(hourly)?;
+        let closed = self.closed_from(hourly)?;
+        let mut out = hourly.clone();
+        shade(self, &closed, &mut out);
+        Ok((out, closed_counts(&closed)))
+    }
+
+    fn check_whole(&self, hourly: &Hourly) -> Result<(), AnnualError> {
         let n = self.sensor_count();
-        if hourly.sensors != (0..n) || hourly.total.len() != n * hourly.hours {
+        if hourly.sensors != (0..n)
+            || hourly.total.len() != n * hourly.hours
+            || hourly.direct_sun.len() != hourly.total.len()
+        {
             return Err(AnnualError::Range {
                 start: hourly.sensors.start,
                 end: hourly.sensors.end,
                 count: n,
             });
         }
-        let (h, shaded) = self.shaded(hourly);
+        Ok(())
+    }
+
+    /// The results from the hourly values of all sensors (as [`AnnualPrepared::illuminance`]
+    /// over `0..sensor_count()` gives them, or the shards of it put together).
+    pub fn results(&self, scene_name: &str, hourly: &Hourly) -> Result<AnnualResults, AnnualError> {
+        self.check_whole(hourly)?;
+        let closed = self.closed_from(hourly)?;
+        let mut gather = Gather::new(self, closed)?;
+        let mut h = hourly.clone();
+        gather.add(&mut h)?;
+        gather.finish(scene_name)
+    }
+
+    /// The whole run streamed: every sensor's hours computed a slab of sensors at a time
+    /// (the LM-83 rule's closed hours first, from the direct sun alone), each slab shaded,
+    /// handed to `sink` in sensor order and folded into the results; only the per-sensor
+    /// figures are kept. The same results as [`AnnualPrepared::results`] on the whole
+    /// matrices, bit for bit.
+    pub fn stream<E: From<AnnualError>>(
+        &self,
+        scene_name: &str,
+        progress: &dyn Progress,
+        mut sink: impl FnMut(&Hourly) -> Result<(), E>,
+    ) -> Result<AnnualResults, E> {
+        if self.options().shading.is_some() {
+            progress.stage("direct sun (shading rule)");
+        }
+        let closed = self.closed_hours(|kept, t| self.direct_sun_counts(kept, t))?;
+        let mut gather = Gather::new(self, closed)?;
+        progress.stage("sensors");
+        let n = self.sensor_count();
+        let step = slab_sensors();
+        for start in (0..n).step_by(step) {
+            let mut h = self.illuminance(start..(start + step).min(n), progress)?;
+            gather.add(&mut h)?;
+            sink(&h)?;
+        }
+        Ok(gather.finish(scene_name)?)
+    }
+}
+
+/// Multiplies the closed hours of every group's rows in `h` (any range of sensors) by the
+/// shade's transmittance, the total and the direct sun alike.
+fn shade(p: &AnnualPrepared, closed: &[Option<Vec<bool>>], h: &mut Hourly) {
+    let Some(sh) = p.options().shading else {
+        return;
+    };
+    let tau = sh.transmittance as f32;
+    let nh = h.hours;
+    for (g, c) in p.groups().iter().zip(closed) {
+        let Some(c) = c else { continue };
+        for s in g.sensors.start.max(h.sensors.start)..g.sensors.end.min(h.sensors.end) {
+            let k = (s - h.sensors.start) * nh;
+            for (hour, _) in c.iter().enumerate().filter(|(_, &x)| x) {
+                h.total[k + hour] *= tau;
+                h.direct_sun[k + hour] *= tau;
+            }
+        }
+    }
+}
+
+fn closed_counts(closed: &[Option<Vec<bool>>]) -> Vec<usize> {
+    closed
+        .iter()
+        .map(|c| c.as_ref().map_or(0, |c| c.iter().filter(|&&x| x).count()))
+        .collect()
+}
+
+/// The results being gathered, slab by slab, per group: its tallies and per-sensor figures.
+struct Gather<'a> {
+    p: &'a AnnualPrepared,
+    closed: Vec<Option<Vec<bool>>>,
+    counted: Vec<Vec<bool>>,
+    occupied: Vec<bool>,
+    daylight: Vec<bool>,
+    tallies: Vec<(GridTally, En17037Tally, Vec<SensorMetrics>)>,
+}
+
+impl<'a> Gather<'a> {
+    fn new(p: &'a AnnualPrepared, closed: Vec<Option<Vec<bool>>>) -> Result<Self, AnnualError> {
+        let counted = p.counted();
+        let occupied: Vec<bool> = p.hours().iter().map(|x| x.occupied).collect();
+        let nh = p.hours().len();
+        let o = &p.options().metrics;
+        let tallies = counted
+            .iter()
+            .map(|c| {
+                let n = c.iter().filter(|&&x| x).count();
+                Ok((
+                    GridTally::new(n, true, &occupied, o)?,
+                    En17037Tally::new(nh),
+                    Vec::with_capacity(c.len()),
+                ))
+            })
+            .collect::<Result<_, metrics::MetricsError>>()?;
+        Ok(Gather {
+            p,
+            closed,
+            counted,
+            occupied,
+            daylight: en17037_daylight_hours(p.hours()),
+            tallies,
+        })
+    }
+
+    /// Shades the slab `h` (in place) and folds its rows into their groups' tallies.
+    fn add(&mut self, h: &mut Hourly) -> Result<(), AnnualError> {
+        shade(self.p, &self.closed, h);
         let nh = h.hours;
-        let occupied: Vec<bool> = self.hours().iter().map(|x| x.occupied).collect();
-        let daylight = en17037_daylight_hours(self.hours());
-        let o = &self.options().metrics;
+        let r = &h.sensors;
+        for ((g, c), t) in self.p.groups().iter().zip(&self.counted).zip(&mut self.tallies) {
+            let (lo, hi) = (g.sensors.start.max(r.start), g.sensors.end.min(r.end));
+            if lo >= hi {
+                continue;
+            }
+            let rows = (lo - r.start) * nh..(hi - r.start) * nh;
+            let total = HourlyMatrix::new(&h.total[rows.clone()], hi - lo, nh)?;
+            let direct = HourlyMatrix::new(&h.direct_sun[rows], hi - lo, nh)?;
+            let flags = &c[lo - g.sensors.start..hi - g.sensors.start];
+            let m = t.0.add(&total, Some(&direct), &self.occupied, flags)?;
+            t.2.extend(m);
+            if g.grid.is_some() {
+                t.1.add(&total, flags)?;
+            }
+        }
+        Ok(())
+    }
+
+    fn finish(self, scene_name: &str) -> Result<AnnualResults, AnnualError> {
+        let p = self.p;
+        let shaded = closed_counts(&self.closed);
         let mut grids = Vec::new();
         let mut points = Vec::new();
-        for (g, &shaded_hours) in self.groups().iter().zip(&shaded) {
-            let r = g.sensors.clone();
-            let total = HourlyMatrix::new(&h.total[r.start * nh..r.end * nh], r.len(), nh)?;
-            let direct = HourlyMatrix::new(&h.direct_sun[r.start * nh..r.end * nh], r.len(), nh)?;
-            let mut m = metrics::grid_metrics(&g.name, &total, Some(&direct), &occupied, o)?;
+        let any_daylight = self.daylight.iter().any(|&d| d);
+        for ((g, (tally, en, sensors)), shaded_hours) in
+            p.groups().iter().zip(self.tallies).zip(shaded)
+        {
             if g.grid.is_some() {
-                // The grid's figures over its kept sensors only; per-sensor values of all.
-                let kept_total = kept_rows(&h.total[r.start * nh..r.end * nh], nh, &g.excluded);
-                let kept_direct =
-                    kept_rows(&h.direct_sun[r.start * nh..r.end * nh], nh, &g.excluded);
-                let nk = kept_total.len() / nh.max(1);
-                // (With every sensor excluded, the figures stay over all of them.)
-                let total = if nk > 0 && nk < r.len() {
-                    let kept = HourlyMatrix::new(&kept_total, nk, nh)?;
-                    let direct = HourlyMatrix::new(&kept_direct, nk, nh)?;
-                    let sensors = std::mem::take(&mut m.sensors);
-                    m = metrics::grid_metrics(&g.name, &kept, Some(&direct), &occupied, o)?;
-                    m.sensors = sensors;
-                    kept
-                } else {
-                    total
-                };
-                let level = if daylight.iter().any(|&d| d) {
-                    metrics::en17037_level(&total, &daylight)?
+                let level = if any_daylight {
+                    en.level(&self.daylight)?
                 } else {
                     None
                 };
                 grids.push(GridResults {
-                    metrics: m,
+                    metrics: tally.finish(&g.name, sensors)?,
                     en17037_level: level,
                     shaded_hours,
                 });
             } else {
-                let metrics = m.sensors.into_iter().next().expect("a point is one sensor");
+                let metrics = sensors.into_iter().next().ok_or(AnnualError::NoSensors)?;
                 points.push(PointResults {
                     name: g.name.clone(),
                     metrics,
@@ -193,31 +351,21 @@ impl AnnualPrepared {
         }
         Ok(AnnualResults {
             scene: scene_name.to_string(),
-            unit: self.quantity().unit(),
-            weather: self.weather_summary.clone(),
-            options: *self.options(),
+            unit: p.quantity().unit(),
+            weather: p.weather_summary.clone(),
+            options: *p.options(),
             discretisation: Discretisation {
-                sky_nodes: self.options().sky.len(),
-                sky_step_deg: self.options().sky.step_rad().to_degrees(),
-                indirect_nodes: self.options().indirect_sky.len(),
-                patches: self.patch_count(),
-                sensors: n,
+                sky_nodes: p.options().sky.len(),
+                sky_step_deg: p.options().sky.step_rad().to_degrees(),
+                indirect_nodes: p.options().indirect_sky.len(),
+                patches: p.patch_count(),
+                sensors: p.sensor_count(),
             },
             grids,
             points,
-            warnings: self.warnings().to_vec(),
+            warnings: p.warnings().to_vec(),
         })
     }
-}
-
-/// The rows (`hours` values each) of `values` whose flag in `excluded` is not set.
-fn kept_rows(values: &[f32], hours: usize, excluded: &[bool]) -> Vec<f32> {
-    values
-        .chunks(hours.max(1))
-        .zip(excluded.iter().chain(std::iter::repeat(&false)))
-        .filter(|(_, x)| !**x)
-        .flat_map(|(row, _)| row.iter().copied())
-        .collect()
 }
 
 /// The whole annual run: [`prepare`], [`AnnualPrepared::illuminance`] of every sensor and

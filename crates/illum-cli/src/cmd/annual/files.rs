@@ -6,7 +6,7 @@
 
 use crate::cmd::calc::files::{file_name, oriented, outlines};
 use crate::error::{CliError, CliResult};
-use crate::output;
+use crate::output::{self, Streamed};
 use illum::annual::{AnnualPrepared, AnnualResults, Hourly, SensorMetrics};
 use illum::scene::Scene;
 use illum::units::format_number;
@@ -129,26 +129,71 @@ fn hours_csv(p: &AnnualPrepared) -> String {
     t
 }
 
-/// Writes every file of `--out` into `dir` (created if missing); `hourly` is the shaded one.
+/// The hourly matrices of `--out` (`hourly.npy`: the total after the shading rule;
+/// `direct_sun.npy`), written a slab of sensors at a time as the run streams them
+/// ([`AnnualPrepared::stream`]): each file into its temporary, renamed in place only by
+/// [`Matrices::commit`] once every row is there.
+pub struct Matrices {
+    total: Streamed,
+    direct: Streamed,
+    rows: usize,
+    written: usize,
+}
+
+impl Matrices {
+    /// Starts both files in `dir` (existing: the lock held) with their final shape.
+    pub fn create(dir: &Path, p: &AnnualPrepared, inputs: &[&Path]) -> CliResult<Matrices> {
+        let (rows, cols) = (p.sensor_count(), p.hours().len());
+        let mut total = Streamed::create(&dir.join("hourly.npy"), inputs)?;
+        let mut direct = Streamed::create(&dir.join("direct_sun.npy"), inputs)?;
+        total.write(&super::npy::f32_header(rows, cols))?;
+        direct.write(&super::npy::f32_header(rows, cols))?;
+        Ok(Matrices {
+            total,
+            direct,
+            rows,
+            written: 0,
+        })
+    }
+
+    /// Appends the next slab of sensors (shaded), which must follow the last.
+    pub fn write(&mut self, h: &Hourly) -> CliResult {
+        if h.sensors.start != self.written {
+            return Err(CliError::input(format!(
+                "internal: sensors {}..{} written after {}",
+                h.sensors.start, h.sensors.end, self.written
+            )));
+        }
+        self.total.write(&super::npy::f32_data(&h.total))?;
+        self.direct.write(&super::npy::f32_data(&h.direct_sun))?;
+        self.written = h.sensors.end;
+        Ok(())
+    }
+
+    /// Renames both files in place (every row written).
+    pub fn commit(self) -> CliResult {
+        if self.written != self.rows {
+            return Err(CliError::input(format!(
+                "internal: {} of the {} sensors' hours written",
+                self.written, self.rows
+            )));
+        }
+        self.total.commit()?;
+        self.direct.commit()
+    }
+}
+
+/// Writes every other file of `--out` into `dir` (created if missing) — results.json,
+/// hours.csv, the CSVs and maps; the matrices are [`Matrices`].
 pub fn write_out(
     dir: &Path,
     scene: &Scene,
     p: &AnnualPrepared,
-    hourly: &Hourly,
     results: &AnnualResults,
     json: &str,
     inputs: &[&Path],
 ) -> CliResult {
     let mut files: Vec<(String, Vec<u8>)> = vec![("results.json".into(), json.as_bytes().to_vec())];
-    let n = p.sensor_count();
-    files.push((
-        "hourly.npy".into(),
-        super::npy::f32_matrix(n, hourly.hours, &hourly.total),
-    ));
-    files.push((
-        "direct_sun.npy".into(),
-        super::npy::f32_matrix(n, hourly.hours, &hourly.direct_sun),
-    ));
     files.push(("hours.csv".into(), hours_csv(p).into_bytes()));
     let bases = base_names(scene);
     let unit = results.unit;
@@ -171,9 +216,18 @@ pub fn write_out(
         if let Some(g) = &group.grid {
             for (suffix, what, u, value) in MAPS {
                 let values: Vec<f64> = metrics.iter().map(value).collect();
-                let mean = values.iter().sum::<f64>() / values.len().max(1) as f64;
+                // The mean and the scale over the kept sensors; the excluded ones white.
+                let kept: Vec<f64> = values
+                    .iter()
+                    .zip(group.excluded.iter().chain(std::iter::repeat(&false)))
+                    .filter(|(_, &x)| !x)
+                    .map(|(&v, _)| v)
+                    .collect();
+                let shown = if kept.is_empty() { &values } else { &kept };
+                let mean = shown.iter().sum::<f64>() / shown.len().max(1) as f64;
                 let title = format!("{} — {what}, mean {mean:.1} {u}", g.name);
-                let o = oriented(g, values, Vec::new(), outlines(scene, g));
+                let o = oriented(g, values, Vec::new(), outlines(scene, g))
+                    .masked(g, group.excluded.clone());
                 let svg = false_colour_svg(&o.field(), &title, u, &[], &o.outlines)
                     .map_err(CliError::input)?;
                 let png = encode(&svg, ImageFormat::Png).map_err(CliError::input)?;

@@ -40,6 +40,15 @@ pub struct AnnualArgs {
     pub force: bool,
 }
 
+/// An error of the streamed run: the engine's, or writing a slab of the matrices.
+struct Failed(CliError);
+
+impl From<annual::AnnualError> for Failed {
+    fn from(e: annual::AnnualError) -> Failed {
+        Failed(CliError::input(e))
+    }
+}
+
 /// Runs the command.
 pub fn run(a: &AnnualArgs) -> CliResult {
     let scene = scene::load(&a.scene).map_err(CliError::input)?;
@@ -67,17 +76,29 @@ pub fn run(a: &AnnualArgs) -> CliResult {
     for w in &weather.warnings {
         bar.warning(&format!("{}: {w}", a.weather.display()));
     }
-    let computed = annual::prepare(&scene, &weather, &options, &bar).and_then(|p| {
-        for w in p.warnings() {
-            bar.warning(w);
-        }
-        bar.stage("sensors");
-        let h = p.illuminance(0..p.sensor_count(), &bar)?;
-        let r = p.results(&scene.name, &h)?;
-        Ok((p, h, r))
-    });
+    // With --out, the directory is locked for the whole run: the hourly matrices go into
+    // their files a slab of sensors at a time (only the per-sensor figures are kept).
+    let lock = a.out.as_deref().map(output::lock_dir).transpose()?;
+    let computed = annual::prepare(&scene, &weather, &options, &bar)
+        .map_err(CliError::input)
+        .and_then(|p| {
+            for w in p.warnings() {
+                bar.warning(w);
+            }
+            let mut matrices = match &a.out {
+                Some(dir) => Some(files::Matrices::create(dir, &p, &inputs)?),
+                None => None,
+            };
+            let r = p
+                .stream(&scene.name, &bar, |h| match &mut matrices {
+                    Some(m) => m.write(h).map_err(Failed),
+                    None => Ok(()),
+                })
+                .map_err(|Failed(e)| e)?;
+            Ok((p, r, matrices))
+        });
     bar.finish();
-    let (prepared, hourly, results) = computed.map_err(CliError::input)?;
+    let (prepared, results, matrices) = computed?;
     let json_text =
         serde_json::to_string(&results).map_err(|e| CliError::input(e.to_string()))? + "\n";
     if a.json.as_deref() != Some("-") {
@@ -88,15 +109,13 @@ pub fn run(a: &AnnualArgs) -> CliResult {
         Some(f) => output::write_file(Path::new(f), json_text.as_bytes(), a.force, &inputs)?,
         None => {}
     }
-    if let Some(dir) = &a.out {
-        let _lock = output::lock_dir(dir)?;
-        let (shaded, _) = prepared.shaded(&hourly);
-        files::write_out(
-            dir, &scene, &prepared, &shaded, &results, &json_text, &inputs,
-        )?;
+    if let (Some(dir), Some(m)) = (&a.out, matrices) {
+        files::write_out(dir, &scene, &prepared, &results, &json_text, &inputs)?;
+        m.commit()?;
         if !a.quiet {
             eprintln!("illum: wrote results to {}", dir.display());
         }
     }
+    drop(lock);
     Ok(())
 }

@@ -4,9 +4,8 @@
 //! spaces and ended by a newline so that the data starts at a multiple of 64 bytes — then the
 //! data in C order.
 
-/// A row-major `rows × cols` float32 matrix as a `.npy` file.
-pub fn f32_matrix(rows: usize, cols: usize, values: &[f32]) -> Vec<u8> {
-    debug_assert_eq!(values.len(), rows * cols);
+/// The header of a row-major `rows × cols` float32 `.npy` file: the data follow it.
+pub fn f32_header(rows: usize, cols: usize) -> Vec<u8> {
     let mut header =
         format!("{{'descr': '<f4', 'fortran_order': False, 'shape': ({rows}, {cols}), }}");
     // 10 bytes of magic, version and length before the header; the newline ends it.
@@ -14,13 +13,24 @@ pub fn f32_matrix(rows: usize, cols: usize, values: &[f32]) -> Vec<u8> {
         header.push(' ');
     }
     header.push('\n');
-    let mut out = Vec::with_capacity(10 + header.len() + 4 * values.len());
+    let mut out = Vec::with_capacity(10 + header.len());
     out.extend_from_slice(b"\x93NUMPY\x01\x00");
     out.extend_from_slice(&(header.len() as u16).to_le_bytes());
     out.extend_from_slice(header.as_bytes());
-    for v in values {
-        out.extend_from_slice(&v.to_le_bytes());
-    }
+    out
+}
+
+/// float32 values as little-endian bytes (the data of a `.npy` file, or a slab of its rows).
+pub fn f32_data(values: &[f32]) -> Vec<u8> {
+    values.iter().flat_map(|v| v.to_le_bytes()).collect()
+}
+
+/// A row-major `rows × cols` float32 matrix as a `.npy` file.
+#[cfg(test)]
+pub fn f32_matrix(rows: usize, cols: usize, values: &[f32]) -> Vec<u8> {
+    debug_assert_eq!(values.len(), rows * cols);
+    let mut out = f32_header(rows, cols);
+    out.extend(f32_data(values));
     out
 }
 

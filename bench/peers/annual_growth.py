@@ -2,17 +2,20 @@
 """Cost growth of `illum annual` with sensors and with surfaces, end to end (the CLI, release).
 
     python3 bench/peers/annual_growth.py [--scene examples/annual.toml] [--weather FILE.epw]
-        [--sensors 100,1000,10000] [--out FILE.md]
+        [--sensors 100,1000,10000,100000] [--files] [--out FILE.md]
 
 Sensors: the scene's [[grid]] spacing is set so that the grids hold about N points (the
 example room's 4 m × 6 m work plane). Surfaces: every four-vertex [[surface]] split into 2 × 2
 (4× surfaces, the same geometry), and `max_patch_area` divided by 4 (about 4× patches). Each
 row: wall and CPU seconds (user + system, from wait4) and peak resident memory; the exponent
-b of cost ∝ N^b between successive rows. The LM-83 shading keys are kept.
+b of cost ∝ N^b between successive rows. The LM-83 shading keys are kept. The runs write
+results.json only; with --files the sensor rows also write `--out DIR` (the hourly matrices,
+streamed to their .npy files: 2 × 35 MB per 1000 sensors).
 """
 import argparse
 import math
 import os
+import shutil
 import subprocess
 import sys
 import tempfile
@@ -58,9 +61,12 @@ def split_surfaces(text):
     return "\n".join(out)
 
 
-def run(cli, scene, weather, tmp):
+def run(cli, scene, weather, tmp, files=False):
     j = os.path.join(tmp, "out.json")
-    t, m, cpu = ar.timed_cpu(f"{cli} annual {scene} --weather {weather} --json {j} --force --quiet > /dev/null")
+    out = f" --out {os.path.join(tmp, 'files')}" if files else ""
+    t, m, cpu = ar.timed_cpu(f"{cli} annual {scene} --weather {weather} --json {j} --force --quiet{out} > /dev/null")
+    if files:
+        shutil.rmtree(os.path.join(tmp, "files"), ignore_errors=True)
     return t, cpu, m
 
 
@@ -68,7 +74,8 @@ def main():
     ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
     ap.add_argument("--scene", default=os.path.join(ar.ROOT, "examples", "annual.toml"))
     ap.add_argument("--weather", default=None)
-    ap.add_argument("--sensors", default="100,1000,10000")
+    ap.add_argument("--sensors", default="100,1000,10000,100000")
+    ap.add_argument("--files", action="store_true", help="the sensor rows also write --out DIR (the .npy matrices)")
     ap.add_argument("--out", default=None)
     a = ap.parse_args()
     cli = ar.illum_cli()
@@ -79,13 +86,13 @@ def main():
     area = 24.0  # m², the example's work plane
     tmp = tempfile.mkdtemp(prefix="illum-annual-growth-")
     load = os.getloadavg()
-    lines = [f"{os.cpu_count()} CPUs, load average at the start {load[0]:.1f}.", "", "| case | sensors | wall (s) | CPU (s) | peak MiB | exponent (CPU) |", "|---|---|---|---|---|---|"]
+    lines = [f"{os.cpu_count()} CPUs, load average at the start {load[0]:.1f}{'; sensor rows with --out (the .npy matrices written)' if a.files else ''}.", "", "| case | sensors | wall (s) | CPU (s) | peak MiB | exponent (CPU) |", "|---|---|---|---|---|---|"]
     last = None
     for n in (int(x) for x in a.sensors.split(",")):
         sp = math.sqrt(area / n)
         p = os.path.join(tmp, f"s{n}.toml")
         open(p, "w").write(with_spacing(text, f"{sp:.6g}"))
-        t, cpu, m = run(cli, p, weather, tmp)
+        t, cpu, m = run(cli, p, weather, tmp, a.files)
         count = round(4 / sp) * round(6 / sp) + 1
         b = "" if last is None else f"{math.log(cpu / last[1]) / math.log(count / last[0]):.2f}"
         lines.append(f"| sensors | {count} | {t:.2f} | {cpu:.2f} | {m:.0f} | {b} |")

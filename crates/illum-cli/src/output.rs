@@ -529,7 +529,8 @@ impl Streamed {
             .map_err(|e| Streamed::fail(&path, e.into_error()))?;
         f.sync_all().map_err(|e| Streamed::fail(&path, e))?;
         if let Some(old) = fs::metadata(&path).ok().filter(|m| m.is_file()) {
-            fs::set_permissions(&tmp.path, old.permissions()).map_err(|e| Streamed::fail(&path, e))?;
+            fs::set_permissions(&tmp.path, old.permissions())
+                .map_err(|e| Streamed::fail(&path, e))?;
         }
         drop(f);
         commit(tmp, &path)

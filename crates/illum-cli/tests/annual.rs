@@ -82,6 +82,36 @@ fn example_summary_json_and_files() {
     let header = std::str::from_utf8(&npy[10..10 + hl]).unwrap();
     assert!(header.contains("'shape': (97, 8760)"), "{header}");
     assert_eq!(npy.len(), 10 + hl + 4 * 97 * 8760);
+    // Its rows (streamed a slab of sensors at a time) are the sensors in order: each row's
+    // mean over the occupied hours (hours.csv) is the sensor's mean_lx.
+    let hours = std::fs::read_to_string(out.join("hours.csv")).unwrap();
+    let occupied: Vec<bool> = hours
+        .lines()
+        .skip(1)
+        .map(|l| l.split(',').nth(5).unwrap() == "true")
+        .collect();
+    assert_eq!(occupied.len(), 8760);
+    let data = &npy[10 + hl..];
+    let row_mean = |s: usize| {
+        let (mut sum, mut n) = (0.0f64, 0usize);
+        for (h, _) in occupied.iter().enumerate().filter(|(_, &o)| o) {
+            let k = 4 * (s * 8760 + h);
+            sum += f64::from(f32::from_le_bytes(data[k..k + 4].try_into().unwrap()));
+            n += 1;
+        }
+        sum / n as f64
+    };
+    for s in [0, 47, 95] {
+        let want = g["sensors"][s]["mean_lx"].as_f64().unwrap();
+        assert!((row_mean(s) - want).abs() <= 1e-9 * want, "sensor {s}");
+    }
+    let want = j["points"][0]["mean_lx"].as_f64().unwrap();
+    assert!((row_mean(96) - want).abs() <= 1e-9 * want, "the point");
+    // No temporary is left beside the files.
+    for e in std::fs::read_dir(&out).unwrap() {
+        let name = e.unwrap().file_name().into_string().unwrap();
+        assert!(!name.ends_with(".tmp"), "{name} left");
+    }
     for f in [
         "workplane_annual.csv",
         "back_of_the_room_annual.csv",

@@ -469,19 +469,17 @@ impl AnnualPrepared {
                 if f64::from(sun.illuminance(r.position, r.normal) as f32) <= threshold_lx {
                     continue;
                 }
-                c[h.record] += usize::from(f64::from(self.sun_direct(sun, r) as f32) > threshold_lx);
+                c[h.record] +=
+                    usize::from(f64::from(self.sun_direct(sun, r) as f32) > threshold_lx);
             }
             c
         };
-        Ok(sensors
-            .par_iter()
-            .fold(|| vec![0; nh], above)
-            .reduce(
-                || vec![0; nh],
-                |mut a, b| {
-                    a.iter_mut().zip(&b).for_each(|(x, y)| *x += y);
-                    a
-                },
-            ))
+        Ok(sensors.par_iter().fold(|| vec![0; nh], above).reduce(
+            || vec![0; nh],
+            |mut a, b| {
+                a.iter_mut().zip(&b).for_each(|(x, y)| *x += y);
+                a
+            },
+        ))
     }
 }

@@ -737,8 +737,16 @@ impl GridTally {
                 "a slab of {} sensors with {} flags{} added to a grid tally{}",
                 total.sensors,
                 counted.len(),
-                if direct.is_some() { " and direct sun" } else { "" },
-                if self.with_direct { " with direct sun" } else { "" },
+                if direct.is_some() {
+                    " and direct sun"
+                } else {
+                    ""
+                },
+                if self.with_direct {
+                    " with direct sun"
+                } else {
+                    ""
+                },
             )));
         }
         Ok(())
@@ -746,7 +754,11 @@ impl GridTally {
 
     /// The grid's figures, with `sensors` the per-sensor list to report (every row added, in
     /// order, or any list the caller keeps).
-    pub fn finish(self, name: &str, sensors: Vec<SensorMetrics>) -> Result<GridMetrics, MetricsError> {
+    pub fn finish(
+        self,
+        name: &str,
+        sensors: Vec<SensorMetrics>,
+    ) -> Result<GridMetrics, MetricsError> {
         if self.added != self.sensors {
             return Err(MetricsError::Parameter(format!(
                 "a grid tally over {} sensors was given {}",

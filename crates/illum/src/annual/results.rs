@@ -143,7 +143,11 @@ impl AnnualPrepared {
             .iter()
             .zip(&counted)
             .map(|(g, c)| {
-                let kept: Vec<usize> = g.sensors.clone().filter(|&s| c[s - g.sensors.start]).collect();
+                let kept: Vec<usize> = g
+                    .sensors
+                    .clone()
+                    .filter(|&s| c[s - g.sensors.start])
+                    .collect();
                 let counts = lit(&kept, sh.threshold_lx)?;
                 Ok(Some(metrics::lm83_closed_from_counts(
                     &counts,
@@ -215,6 +219,18 @@ impl AnnualPrepared {
         &self,
         scene_name: &str,
         progress: &dyn Progress,
+        sink: impl FnMut(&Hourly) -> Result<(), E>,
+    ) -> Result<AnnualResults, E> {
+        self.stream_in(slab_sensors(), scene_name, progress, sink)
+    }
+
+    /// [`AnnualPrepared::stream`] in slabs of `slab` sensors (at least 1; the last one
+    /// shorter): the same results for any `slab`.
+    pub fn stream_in<E: From<AnnualError>>(
+        &self,
+        slab: usize,
+        scene_name: &str,
+        progress: &dyn Progress,
         mut sink: impl FnMut(&Hourly) -> Result<(), E>,
     ) -> Result<AnnualResults, E> {
         if self.options().shading.is_some() {
@@ -224,7 +240,7 @@ impl AnnualPrepared {
         let mut gather = Gather::new(self, closed)?;
         progress.stage("sensors");
         let n = self.sensor_count();
-        let step = slab_sensors();
+        let step = slab.max(1);
         for start in (0..n).step_by(step) {
             let mut h = self.illuminance(start..(start + step).min(n), progress)?;
             gather.add(&mut h)?;
@@ -303,7 +319,13 @@ impl<'a> Gather<'a> {
         shade(self.p, &self.closed, h);
         let nh = h.hours;
         let r = &h.sensors;
-        for ((g, c), t) in self.p.groups().iter().zip(&self.counted).zip(&mut self.tallies) {
+        for ((g, c), t) in self
+            .p
+            .groups()
+            .iter()
+            .zip(&self.counted)
+            .zip(&mut self.tallies)
+        {
             let (lo, hi) = (g.sensors.start.max(r.start), g.sensors.end.min(r.end));
             if lo >= hi {
                 continue;

@@ -1,0 +1,210 @@
+//! The annual results streamed a slab of sensors at a time against the results from the
+//! whole hourly matrices (bit for bit, any slab size, slabs across grid boundaries), and the
+//! LM-83 shading rule over a grid's kept sensors only.
+
+use illum::annual::metrics::{self, HourlyMatrix};
+use illum::annual::{self, AnnualError, AnnualOptions, Hourly, Shading, SkyGrid};
+use illum::progress::Silent;
+use illum::scene;
+use illum::weather::{HourRecord, Site, Weather};
+use std::path::Path;
+
+/// A synthetic year of every `step`-th day, 24 hours each, with the given DNI and DHI
+/// (W/m²) and a dew point of 5 °C, at 40° N, 105° W, UTC−7.
+fn weather(step: u32, dni: f64, dhi: f64) -> Weather {
+    use chrono::{Datelike, NaiveDate};
+    let mut records = Vec::new();
+    let start = NaiveDate::from_ymd_opt(2026, 1, 1).unwrap();
+    for d in (0..365).step_by(step as usize) {
+        let date = start + chrono::Days::new(d);
+        for hour in 1..=24u32 {
+            let mut r = HourRecord::empty(records.len() + 1, 2026, date.month(), date.day(), hour);
+            let t0 = date.and_hms_opt(0, 0, 0).unwrap().and_utc().timestamp() as f64;
+            r.start_unix_s = t0 + (hour as f64 - 1.0 + 7.0) * 3600.0;
+            r.end_unix_s = r.start_unix_s + 3600.0;
+            r.dni_w_m2 = Some(dni);
+            r.dhi_w_m2 = Some(dhi);
+            r.ghi_w_m2 = Some(dhi + dni * 0.5);
+            r.dew_point_c = Some(5.0);
+            records.push(r);
+        }
+    }
+    Weather {
+        site: Site::new(40.0, -105.0, -7.0, 1800.0),
+        records,
+        warnings: Vec::new(),
+    }
+}
+
+/// An L-shaped room (its grid's points in the missing corner excluded: outdoors, in full
+/// sun) with a skylight, two points, LM-83 shading with a shade of τ 0.25.
+fn l_room() -> (scene::Scene, AnnualOptions) {
+    let sc = scene::parse(
+        r#"
+[[room]]
+name = "r"
+floor = [[0, 0], [6, 0], [6, 3], [3, 3], [3, 6], [0, 6]]
+height = 3.0
+reflectance = { floor = 0.2, walls = 0.5, ceiling = 0.7 }
+workplane = { height = 0.85, border = 0.5, spacing = 1.0 }
+[[room.opening]]
+wall = "ceiling"
+x = 1
+y = 1
+width = 4
+length = 1
+tau = 0.7
+[[point]]
+name = "under the skylight"
+position = [2.0, 1.5, 0.85]
+[[point]]
+name = "corner"
+position = [0.5, 5.5, 0.85]
+[calc]
+max_patch_area = 4.0
+"#,
+        Path::new("test.toml"),
+        Path::new("."),
+    )
+    .unwrap();
+    let o = AnnualOptions {
+        sky: SkyGrid::new(6),
+        indirect_sky: SkyGrid::new(2),
+        shading: Some(Shading::lm83(0.25)),
+        ..AnnualOptions::default()
+    };
+    (sc, o)
+}
+
+#[test]
+fn streamed_results_equal_the_whole_matrices_bit_for_bit() {
+    let (sc, o) = l_room();
+    let p = annual::prepare(&sc, &weather(30, 600.0, 150.0), &o, &Silent).unwrap();
+    let n = p.sensor_count();
+    assert_eq!(n, 27);
+    let whole = p.illuminance(0..n, &Silent).unwrap();
+    let want = p.results(&sc.name, &whole).unwrap();
+    let (shaded, counts) = p.shaded(&whole).unwrap();
+    assert!(counts[0] > 0, "the blinds close in some hours");
+    for slab in [1, 7, 16, 26, 27, 1000] {
+        let mut slabs: Vec<Hourly> = Vec::new();
+        let got = p
+            .stream_in(slab, &sc.name, &Silent, |h| {
+                slabs.push(h.clone());
+                Ok::<(), AnnualError>(())
+            })
+            .unwrap();
+        assert_eq!(got, want, "slab {slab}");
+        assert_eq!(slabs.len(), n.div_ceil(slab), "slab {slab}");
+        // The slabs handed out are the shaded matrices, in sensor order.
+        let total: Vec<f32> = slabs.iter().flat_map(|h| h.total.clone()).collect();
+        let direct: Vec<f32> = slabs.iter().flat_map(|h| h.direct_sun.clone()).collect();
+        assert_eq!(total, shaded.total, "slab {slab}");
+        assert_eq!(direct, shaded.direct_sun, "slab {slab}");
+    }
+    assert_eq!(counts[0], want.grids[0].shaded_hours);
+}
+
+/// LM-83's rule counts the sensors a grid's figures are over: here the closed hours are
+/// those of the kept sensors' direct sun alone, and differ from the count over every sensor
+/// (the excluded corner is outdoors and in the sun whenever the sky is clear).
+#[test]
+fn lm83_shading_counts_only_kept_sensors() {
+    let (sc, o) = l_room();
+    let p = annual::prepare(&sc, &weather(30, 600.0, 150.0), &o, &Silent).unwrap();
+    let g = &p.groups()[0];
+    let n = g.sensors.len();
+    let kept: Vec<usize> = (0..n).filter(|&s| !g.excluded[s]).collect();
+    assert!(
+        kept.len() > 0 && kept.len() < n,
+        "{} of {n} kept",
+        kept.len()
+    );
+    let h = p.illuminance(0..p.sensor_count(), &Silent).unwrap();
+    let nh = h.hours;
+    let rows = |ss: &[usize]| -> Vec<f32> {
+        ss.iter()
+            .flat_map(|&s| h.direct_sun[s * nh..(s + 1) * nh].iter().copied())
+            .collect()
+    };
+    let closed_over = |ss: &[usize]| {
+        let d = rows(ss);
+        metrics::lm83_shade_closed(&HourlyMatrix::new(&d, ss.len(), nh).unwrap(), 1000.0, 2.0)
+    };
+    let want = closed_over(&kept);
+    let all = closed_over(&(0..n).collect::<Vec<_>>());
+    let count = |c: &[bool]| c.iter().filter(|&&x| x).count();
+    assert!(
+        count(&all) > count(&want),
+        "{} vs {}",
+        count(&all),
+        count(&want)
+    );
+    let (shaded, counts) = p.shaded(&h).unwrap();
+    assert_eq!(counts[0], count(&want));
+    let r = p.results(&sc.name, &h).unwrap();
+    assert_eq!(r.grids[0].shaded_hours, count(&want));
+    // The shade's τ on exactly the closed hours, for every sensor of the grid.
+    for s in 0..n {
+        for (k, &c) in want.iter().enumerate() {
+            let f = if c { 0.25f32 } else { 1.0 };
+            assert_eq!(shaded.total[s * nh + k], h.total[s * nh + k] * f);
+        }
+    }
+    // The engine's count without the matrices agrees with the matrix.
+    let lit = p.direct_sun_counts(&kept, 1000.0).unwrap();
+    let d = rows(&kept);
+    for k in 0..nh {
+        let m = kept
+            .iter()
+            .enumerate()
+            .filter(|(i, _)| d[i * nh + k] > 1000.0)
+            .count();
+        assert_eq!(lit[k], m, "hour {k}");
+    }
+}
+
+/// A grid tally fed in slabs gives the bits of `grid_metrics` on the counted rows' matrix.
+#[test]
+fn grid_tally_in_slabs_equals_grid_metrics_of_the_counted_rows() {
+    let (s, nh) = (11, 40);
+    let total: Vec<f32> = (0..s * nh)
+        .map(|k| ((k * 7919) % 4001) as f32 * 0.97)
+        .collect();
+    let direct: Vec<f32> = total.iter().map(|&e| (e - 1500.0).max(0.0)).collect();
+    let occupied: Vec<bool> = (0..nh).map(|h| h % 5 != 0).collect();
+    let counted: Vec<bool> = (0..s).map(|i| i % 3 != 1).collect();
+    let o = metrics::Options::default();
+    let kept: Vec<usize> = (0..s).filter(|&i| counted[i]).collect();
+    let pick = |v: &[f32]| -> Vec<f32> {
+        kept.iter()
+            .flat_map(|&i| v[i * nh..(i + 1) * nh].iter().copied())
+            .collect()
+    };
+    let (kt, kd) = (pick(&total), pick(&direct));
+    let want = metrics::grid_metrics(
+        "g",
+        &HourlyMatrix::new(&kt, kept.len(), nh).unwrap(),
+        Some(&HourlyMatrix::new(&kd, kept.len(), nh).unwrap()),
+        &occupied,
+        &o,
+    )
+    .unwrap();
+    let mut t = metrics::GridTally::new(kept.len(), true, &occupied, &o).unwrap();
+    let mut sensors = Vec::new();
+    for (a, b) in [(0, 4), (4, 5), (5, 11)] {
+        let m = HourlyMatrix::new(&total[a * nh..b * nh], b - a, nh).unwrap();
+        let d = HourlyMatrix::new(&direct[a * nh..b * nh], b - a, nh).unwrap();
+        sensors.extend(t.add(&m, Some(&d), &occupied, &counted[a..b]).unwrap());
+    }
+    let got = t.finish("g", sensors.clone()).unwrap();
+    assert_eq!(got.sda_percent, want.sda_percent);
+    assert_eq!(got.ase_percent, want.ase_percent);
+    assert_eq!(got.mean_da_percent, want.mean_da_percent);
+    assert_eq!(got.udi_percent, want.udi_percent);
+    let kept_sensors: Vec<_> = kept.iter().map(|&i| sensors[i].clone()).collect();
+    assert_eq!(kept_sensors, want.sensors);
+    // Too few rows counted: an error, not figures over a part of the grid.
+    let short = metrics::GridTally::new(kept.len() + 1, true, &occupied, &o).unwrap();
+    assert!(short.finish("g", Vec::new()).is_err());
+}

@@ -116,7 +116,7 @@ fn lm83_shading_counts_only_kept_sensors() {
     let n = g.sensors.len();
     let kept: Vec<usize> = (0..n).filter(|&s| !g.excluded[s]).collect();
     assert!(
-        kept.len() > 0 && kept.len() < n,
+        !kept.is_empty() && kept.len() < n,
         "{} of {n} kept",
         kept.len()
     );

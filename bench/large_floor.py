@@ -22,7 +22,7 @@ Run: `target/release/illum calc target/large_floor/large_floor.toml`.
 --solver writes `[calc] interreflection_solver` (default "auto": hierarchical radiosity above
 2500 patches). --measure generates and runs each area of --areas in turn (`illum calc --json`,
 the release build by default) and prints per run the patches, receivers, wall and CPU seconds
-(user + system of the child), the mean indirect illuminance, the lost and residual fractions,
+(user + system of the child), the peak resident memory of the runs so far, the mean indirect illuminance, the lost and residual fractions,
 and the exponent of the CPU time's growth with the area between consecutive runs (the
 surfaces grow with the area). --office N writes DIR/office_N.toml: examples/office.toml
 with its work plane as an N x N grid over the whole room (for the issue's 1000 x 1000).
@@ -162,14 +162,15 @@ def office(out, n, solver):
 
 
 def run(illum, path):
-    """`illum calc --json` on `path`: (wall s, CPU s, the JSON document)."""
+    """`illum calc --json` on `path`: (wall s, CPU s, the JSON document, peak RSS MiB)."""
     before = resource.getrusage(resource.RUSAGE_CHILDREN)
     t0 = time.perf_counter()
     out = subprocess.run([illum, "calc", path, "--json", "-"], check=True, capture_output=True)
     wall = time.perf_counter() - t0
     after = resource.getrusage(resource.RUSAGE_CHILDREN)
     cpu = (after.ru_utime - before.ru_utime) + (after.ru_stime - before.ru_stime)
-    return wall, cpu, json.loads(out.stdout)
+    # ru_maxrss: the largest child so far (KiB), so the runs go from small to large.
+    return wall, cpu, json.loads(out.stdout), after.ru_maxrss / 1024
 
 
 def summary(doc):
@@ -184,14 +185,14 @@ def summary(doc):
 
 def measure(a):
     areas = [float(x) for x in a.areas.split(",")]
-    print("area_m2 patches receivers wall_s cpu_s mean_indirect_lx lost residual exponent")
+    print("area_m2 patches receivers wall_s cpu_s peak_rss_mib mean_indirect_lx lost residual exponent")
     prev = None
     for area in areas:
         path = write(a.out, area, a.spacing, a.patch, a.solver, f"large_floor_{area:g}.toml")
-        wall, cpu, doc = run(a.illum, path)
+        wall, cpu, doc, rss = run(a.illum, path)
         patches, receivers, mean_ind, lost, res = summary(doc)
         k = math.log(cpu / prev[1]) / math.log(area / prev[0]) if prev else float("nan")
-        print(f"{area:g} {patches} {receivers} {wall:.2f} {cpu:.2f} {mean_ind:.4f} {lost} {res} {k:.2f}")
+        print(f"{area:g} {patches} {receivers} {wall:.2f} {cpu:.2f} {rss:.1f} {mean_ind:.4f} {lost} {res} {k:.2f}")
         prev = (area, cpu)
 
 

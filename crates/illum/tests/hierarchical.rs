@@ -217,3 +217,63 @@ fn hierarchical_solution_is_deterministic() {
     assert_eq!(bits(&a), bits(&b));
     assert_eq!(s1.iterations, s2.iterations);
 }
+
+/// The office solved hierarchically, its whole work plane at 5 cm (120 × 80 points): the
+/// smallest patch's longest edge is below four spacings (the rule of the full solver's
+/// solutions would gather every point exactly), the median edge of the patches facing the
+/// plane is not, so the lattice interpolation (`Solution::gather_grid_interpolated`, through
+/// `Prepared::evaluate`) serves it. Against the exact gather at every point: TOLERANCES.
+#[test]
+fn hierarchical_fine_grid_is_interpolated_within_its_tolerance() {
+    use illum::calc::prepare;
+    use illum::illuminance::{CalcGrid, Receivers};
+    use illum::progress::Silent;
+    let mut scene = illum::scene::load("../../examples/office.toml".as_ref()).expect("office");
+    scene.calc.radiosity.solver = Solver::Hierarchical;
+    let prepared = prepare(&scene, &Default::default()).expect("prepared");
+    let sol = prepared.solution().expect("interreflection");
+    let occ = prepared.occluders().expect("occluders");
+    let grid = CalcGrid {
+        name: "fine".into(),
+        corner: p(0.0, 0.0, 0.8),
+        edge1: p(6.0, 0.0, 0.0),
+        edge2: p(0.0, 4.0, 0.0),
+        n1: 120,
+        n2: 80,
+    };
+    let finest = sol
+        .patches
+        .iter()
+        .map(|t| {
+            (0..3)
+                .map(|k| (t.v[(k + 1) % 3] - t.v[k]).length())
+                .fold(0.0, f64::max)
+        })
+        .fold(f64::INFINITY, f64::min);
+    assert!(finest < 4.0 * 0.05, "{finest}");
+    assert!(sol
+        .gather_grid_interpolated(&grid, occ, &Silent)
+        .unwrap()
+        .is_some());
+    let fine = prepared
+        .evaluate(Receivers::Grid(&grid), &Silent)
+        .unwrap()
+        .indirect
+        .expect("indirect");
+    let exact = illum::radiosity::gather_grid(sol, &grid, occ, &|_| {});
+    let mean = exact.iter().sum::<f64>() / exact.len() as f64;
+    assert!(mean > 10.0, "{mean}");
+    let err: Vec<f64> = fine
+        .iter()
+        .zip(&exact)
+        .map(|(a, b)| (a - b).abs() / mean)
+        .collect();
+    let worst = err.iter().fold(0.0, |a: f64, b| a.max(*b));
+    let mean_err = err.iter().sum::<f64>() / err.len() as f64;
+    let same = fine.iter().zip(&exact).filter(|(a, b)| a == b).count();
+    eprintln!(
+        "interpolated vs exact: worst {worst:.2e}, mean {mean_err:.2e} of the mean {mean:.1} lx; {same} of {} exact",
+        exact.len()
+    );
+    assert!(worst < 0.05 && mean_err < 0.01, "{worst} {mean_err}");
+}

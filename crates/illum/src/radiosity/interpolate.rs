@@ -4,9 +4,13 @@
 //!
 //! The indirect illuminance varies on the scale of the patches that carry it, so a grid much
 //! finer than the finest patch holds mostly redundant values. A grid is interpolated when its
-//! spacing is at most a quarter of the smallest patch's longest edge ([`lattice_stride`]);
-//! the lattice then has a stride of 4, 8, 16 … points, as large as keeps its spacing within
-//! that edge. A cell of the lattice is interpolated only when
+//! spacing is at most a quarter of the smallest patch's longest edge; the lattice then has a
+//! stride of 4, 8, 16 … points, as large as keeps its spacing within that edge. A
+//! hierarchical solution's grids (large buildings, whose finest patches, at luminaires' feet
+//! and shadow edges on floors and desks, are often behind the work plane and smaller than
+//! its spacing) start at a stride of at least [`HIER_STRIDE`] points whatever the patches'
+//! sizes: there the checks below alone decide where the lattice is refined. A cell of the
+//! lattice is interpolated only when
 //!
 //! 1. no occluder triangle comes within the cell (the box of its receivers, enlarged by
 //!    10⁻⁶ × its diagonal): a receiver cell cut by a surface is never bridged; and
@@ -39,6 +43,10 @@ pub const TOLERANCE: f64 = 5e-3;
 
 /// Smallest lattice stride (points) at which interpolation is used.
 const MIN_STRIDE: usize = 4;
+
+/// The least lattice stride (points) of a hierarchical solution's grids, whatever its
+/// patches' sizes (see the module documentation).
+pub const HIER_STRIDE: usize = 8;
 
 /// A lattice cell: grid indices [i0, i1] × [j0, j1], corners exact.
 #[derive(Clone, Copy, Debug)]
@@ -80,7 +88,8 @@ impl Cell {
 }
 
 /// The lattice stride for `grid`: the largest power of two s with s × spacing at most the
-/// smallest patch's longest edge, or `None` when that is below 4 (the grid is gathered
+/// smallest patch's longest edge, at least [`HIER_STRIDE`] for a hierarchical solution (and
+/// 2 s below the grid's longer side), or `None` when that is below 4 (the grid is gathered
 /// exactly).
 pub(super) fn lattice_stride(sol: &Solution, grid: &CalcGrid) -> Option<usize> {
     if grid.n1 < 2 * MIN_STRIDE || grid.n2 < 2 * MIN_STRIDE {
@@ -95,8 +104,9 @@ pub(super) fn lattice_stride(sol: &Solution, grid: &CalcGrid) -> Option<usize> {
     if !(finest.is_finite() && spacing > 0.0) {
         return None;
     }
+    let least = if sol.hier.is_some() { HIER_STRIDE } else { 1 };
     let mut s = 1usize;
-    while (2 * s) as f64 * spacing <= finest && 2 * s < grid.n1.max(grid.n2) {
+    while ((2 * s) as f64 * spacing <= finest || 2 * s <= least) && 2 * s < grid.n1.max(grid.n2) {
         s *= 2;
     }
     (s >= MIN_STRIDE).then_some(s)

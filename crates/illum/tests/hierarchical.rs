@@ -218,11 +218,14 @@ fn hierarchical_solution_is_deterministic() {
     assert_eq!(s1.iterations, s2.iterations);
 }
 
-/// The office solved hierarchically, its whole work plane at 5 cm (120 × 80 points): the
+/// The office solved hierarchically, its whole work plane at 6.25 cm (96 × 64 points): the
 /// smallest patch's longest edge is below four spacings (the rule of the full solver's
 /// solutions would gather every point exactly), the median edge of the patches facing the
 /// plane is not, so the lattice interpolation (`Solution::gather_grid_interpolated`, through
-/// `Prepared::evaluate`) serves it. Against the exact gather at every point: TOLERANCES.
+/// `Prepared::evaluate`) serves it. Against the exact gather at every point: within 2.5 % of
+/// the grid's mean indirect illuminance at worst and 0.4 % on average, the tolerances of the
+/// full solver's fine grids (`tests/radiosity.rs`; measured 1.43 % and 0.084 % of 59.0 lx,
+/// 2 893 of the 6 144 points gathered exactly).
 #[test]
 fn hierarchical_fine_grid_is_interpolated_within_its_tolerance() {
     use illum::calc::prepare;
@@ -238,8 +241,8 @@ fn hierarchical_fine_grid_is_interpolated_within_its_tolerance() {
         corner: p(0.0, 0.0, 0.8),
         edge1: p(6.0, 0.0, 0.0),
         edge2: p(0.0, 4.0, 0.0),
-        n1: 120,
-        n2: 80,
+        n1: 96,
+        n2: 64,
     };
     let finest = sol
         .patches
@@ -250,7 +253,7 @@ fn hierarchical_fine_grid_is_interpolated_within_its_tolerance() {
                 .fold(0.0, f64::max)
         })
         .fold(f64::INFINITY, f64::min);
-    assert!(finest < 4.0 * 0.05, "{finest}");
+    assert!(finest < 4.0 * 0.0625, "{finest}");
     assert!(sol
         .gather_grid_interpolated(&grid, occ, &Silent)
         .unwrap()
@@ -275,5 +278,5 @@ fn hierarchical_fine_grid_is_interpolated_within_its_tolerance() {
         "interpolated vs exact: worst {worst:.2e}, mean {mean_err:.2e} of the mean {mean:.1} lx; {same} of {} exact",
         exact.len()
     );
-    assert!(worst < 0.05 && mean_err < 0.01, "{worst} {mean_err}");
+    assert!(worst < 2.5e-2 && mean_err < 4e-3, "{worst} {mean_err}");
 }

@@ -156,9 +156,12 @@ fn the_suns_penumbra_has_the_disks_width() {
         let (f, se) = lit(t * rr);
         // Lit: the directions whose ray lands beyond the edge, offset o ≥ −t (in disk radii),
         // i.e. by symmetry the fraction with o < t.
+        // The chord fraction treats the disk as flat with a uniform weight; the exact
+        // (unsampled) penumbra weights each direction by n·w dω, which varies across the disk
+        // by 1/(1 + x² + y²)² in the gnomonic plane: within 2 tan²α ≈ 4.3·10⁻⁵ of it.
         let want = frac(t);
         assert!(
-            (f - want).abs() <= 4.0 * se + 1e-9,
+            (f - want).abs() <= 4.0 * se + 2.0 * alpha.tan().powi(2),
             "t {t}: lit {f} ± {se}, disk geometry {want}"
         );
     }
@@ -617,7 +620,8 @@ fn a_closed_room_sees_no_sky_and_an_open_field_all_of_it() {
 fn receivers_with_nothing_in_the_suns_cone_are_exact() {
     // An opaque half-plane x < 0 at 20 m, the sun 60° up in the east-south-east: a receiver
     // whose cone of view of the disk misses the slab is exact (no shadow rays cast), one in
-    // the penumbra is sampled, one in the umbra is zero.
+    // the penumbra is exact too (the disk cut by the slab's projection), about half lit on
+    // the edge, one in the umbra is zero.
     let text = "[[light]]\ntype = \"sun\"\nazimuth_deg = 110\nelevation_deg = 60\nilluminance_lx = 100000\n\
         [[surface]]\nvertices = [[-100, -100, 20], [0, -100, 20], [0, 100, 20], [-100, 100, 20]]\n";
     let sc = parse(text).unwrap();
@@ -634,7 +638,11 @@ fn receivers_with_nothing_in_the_suns_cone_are_exact() {
     assert_eq!((open.value, open.error), (e0, None));
     // The shadow edge on the ground: x = −20 cot(60°) sin(110°) = −10.85 m.
     let edge = -20.0 / 60f64.to_radians().tan() * 110f64.to_radians().sin();
-    assert!(at(edge).error.is_some());
+    let pen = at(edge);
+    assert!(
+        pen.error.is_none() && pen.value > 0.3 * e0 && pen.value < 0.7 * e0,
+        "{pen:?}"
+    );
     assert_eq!(at(edge - 1.0).value, 0.0);
 }
 

@@ -1,8 +1,8 @@
 //! Exact soft shadows by tiles of receivers (`Occluders::illuminance_run`) against the same
 //! computation receiver by receiver (`Occluders::illuminance`): identical on shadow100 and on
 //! random occluder scenes; a fully occluded tile gives 0 and a scene with no occluder in the
-//! way the unshadowed closed form; the sun through a skylight exact in its patch and under the
-//! roof.
+//! way the unshadowed closed form; the sun through a skylight exact in its patch, under the
+//! roof and in its penumbra.
 
 use glam::DVec3;
 use illum::geometry::bvh::Triangle;
@@ -233,13 +233,13 @@ fn sun_through_a_skylight_is_exact_in_the_patch_and_under_the_roof() {
             "under the roof at {x}, {y}"
         );
     }
-    // On the patch's edge: a penumbra, sampled.
+    // On the patch's edge: a penumbra, exact too (against dense sampling in sun_penumbra.rs).
     let (e0, ev) = at(
         4.0 + 3.0 / 60f64.to_radians().tan() * 45f64.to_radians().sin(),
         6.2,
     );
     assert!(
-        ev.error.is_some() && ev.value > 0.1 * e0 && ev.value < 0.9 * e0,
+        ev.error.is_none() && ev.value > 0.1 * e0 && ev.value < 0.9 * e0,
         "{ev:?}"
     );
 }

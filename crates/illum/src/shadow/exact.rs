@@ -595,14 +595,16 @@ fn cut_with(
 }
 
 /// How much of the sun's disk a receiver sees past the occluders.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+#[derive(Clone, Copy, Debug, PartialEq)]
 pub(super) enum Cover {
     /// No occluder casts a shadow into the cone about the disk: all of it.
     Clear,
     /// The occluders' shadows cover the square circumscribing the disk: none of it.
     Hidden,
-    /// Some of it (a penumbra), or too many pieces to tell.
-    Partly,
+    /// Some of it (a penumbra): the visible fraction of the disk's projected solid angle
+    /// above both horizons (the receiver's and the ground's), exactly (see `sun_disk`), or
+    /// `None` when the visible region takes too many pieces to cut.
+    Partly(Option<f64>),
 }
 
 /// Whether the receiver at `p` (normal `n`) sees the sun's disk (unit direction `axis`,
@@ -615,7 +617,7 @@ pub(super) fn sun_cover(occ: &Occluders, p: DVec3, n: DVec3, axis: DVec3, half_r
         return Cover::Clear;
     }
     if half_rad.is_nan() || half_rad <= 0.0 || half_rad >= 1.5 {
-        return Cover::Partly;
+        return Cover::Partly(None);
     }
     let b = occ.bvh.bounds();
     // A base beyond every triangle: farther than the far corner of the bounds.
@@ -642,7 +644,13 @@ pub(super) fn sun_cover(occ: &Occluders, p: DVec3, n: DVec3, axis: DVec3, half_r
             return;
         }
         let h = |q: DVec3| (q - p).dot(axis);
-        let part = clip_loop(&t.vertices(), |q| h(q) - eps);
+        let mut part = clip_loop(&t.vertices(), |q| h(q) - eps);
+        // Only the part within the pyramid over twice the square matters: clipped to it, the
+        // projection stays within 2 r of the axis (an occluder reaching behind p would
+        // otherwise project to ~1/ε and its edges lose the disk's precision).
+        for (w, sign) in [(u, 1.0), (u, -1.0), (v, 1.0), (v, -1.0)] {
+            part = clip_loop(&part, |q| 2.0 * r * h(q) - sign * (q - p).dot(w));
+        }
         if part.len() < 3 {
             return;
         }
@@ -665,8 +673,45 @@ pub(super) fn sun_cover(occ: &Occluders, p: DVec3, n: DVec3, axis: DVec3, half_r
     if shadows.is_empty() {
         return Cover::Clear;
     }
-    match cut_separated(vec![square2], &shadows, min_area, 256) {
+    match cut_separated(vec![square2.clone()], &shadows, min_area, 256) {
         Some(rest) if rest.is_empty() => Cover::Hidden,
-        _ => Cover::Partly,
+        Some(rest) => {
+            let c = [n.dot(axis), n.dot(u), n.dot(v)];
+            Cover::Partly(disk_fraction(
+                &square2,
+                &rest,
+                half_rad.tan(),
+                c,
+                [axis.z, u.z, v.z],
+            ))
+        }
+        None => Cover::Partly(None),
     }
+}
+
+/// The fraction of the projected solid angle of the disk of radius `rho` (in the gnomonic
+/// plane, weight coefficients `c`, see `sun_disk`) that the `visible` pieces of `square`
+/// (which holds the disk) cover, both clipped to the receiver's horizon (c₀ + c₁ x + c₂ y ≥
+/// 0) and to the ground's (`ground`: the z of the direction, up to a positive factor);
+/// `None` when nothing of the disk is above them.
+fn disk_fraction(
+    square: &[P2],
+    visible: &[Vec<P2>],
+    rho: f64,
+    c: [f64; 3],
+    ground: [f64; 3],
+) -> Option<f64> {
+    let weight = |q: &[P2]| {
+        let q = clip2d::clip(&clip2d::clip(q, c), ground);
+        if q.len() < 3 {
+            return 0.0;
+        }
+        super::sun_disk::polygon_in_disk(&q, rho, c)
+    };
+    let whole = weight(square);
+    if whole <= 0.0 || !whole.is_finite() {
+        return None;
+    }
+    let seen: f64 = visible.iter().map(|q| weight(q)).sum();
+    Some((seen / whole).clamp(0.0, 1.0))
 }

@@ -16,7 +16,10 @@
 //!   meet the pyramid circumscribing the cone from p about the disk (exact clipping after the
 //!   BVH's box test) are projected from p onto a plane across the cone and cut out of the
 //!   square about the disk there; nothing cut: unshadowed, nothing left: 0. Penumbrae are
-//!   sampled.
+//!   exact too: the projected solid angle of what is left inside the disk (clipped to both
+//!   horizons) over that of the whole disk, by Green's theorem in closed form along its
+//!   straight and circular edges (`sun_disk`); sampled only behind panes or when the cut
+//!   takes more than 256 pieces.
 //! - **Other area sources** (disk, sphere, tube), and polygons in `sampled` mode or with more
 //!   pieces than [`ShadowOptions::max_pieces`]: the exact unoccluded value times the visible
 //!   fraction estimated by stratified sampling of the source (a ratio estimator), with its
@@ -39,6 +42,7 @@ mod clip2d;
 mod exact;
 mod sampled;
 mod sky;
+mod sun_disk;
 
 pub use sky::{open_face, CubeFace, SkyPiece, VisibleSky, MAX_EDGE};
 

@@ -135,7 +135,15 @@ pub(super) fn illuminance(
                     error: None,
                 };
             }
-            Cover::Partly => {}
+            // A penumbra without panes: exact (the panes' τ(θ) differs across the disk
+            // where a pane's edge crosses it, so with panes the samples carry it).
+            Cover::Partly(Some(fraction)) if occ.panes().is_none() => {
+                return Evaluation {
+                    value: unoccluded * fraction,
+                    error: None,
+                };
+            }
+            Cover::Partly(_) => {}
         }
     }
     if !has_candidates(occ, &occ.bvh, light, p, n) {

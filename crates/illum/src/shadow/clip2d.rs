@@ -53,6 +53,34 @@ pub fn clip(p: &[P2], k: [f64; 3]) -> Vec<P2> {
     out
 }
 
+/// The parts of `p` where f ≥ 0 and where −f ≥ 0, `fs` the values of f at its vertices: the
+/// same bits as [`clip`] by k and by −k (−f is exactly the negated value, and the crossing
+/// parameters are computed from the negated values as [`clip`] would).
+fn split(p: &[P2], fs: &[f64]) -> (Vec<P2>, Vec<P2>) {
+    let n = p.len();
+    let mut inside = Vec::with_capacity(n + 1);
+    let mut outside = Vec::with_capacity(n + 1);
+    for i in 0..n {
+        let (a, b) = (p[i], p[(i + 1) % n]);
+        let (fa, fb) = (fs[i], fs[(i + 1) % n]);
+        let at = |t: f64| [a[0] + (b[0] - a[0]) * t, a[1] + (b[1] - a[1]) * t];
+        if fa >= 0.0 {
+            inside.push(a);
+        }
+        if (fa >= 0.0) != (fb >= 0.0) {
+            inside.push(at(fa / (fa - fb)));
+        }
+        let (ga, gb) = (-fa, -fb);
+        if ga >= 0.0 {
+            outside.push(a);
+        }
+        if (ga >= 0.0) != (gb >= 0.0) {
+            outside.push(at(ga / (ga - gb)));
+        }
+    }
+    (inside, outside)
+}
+
 /// The line through `a` and `b` as f(x) ≥ 0 on its left (the inside of a counter-clockwise
 /// polygon).
 fn left_of(a: P2, b: P2) -> [f64; 3] {
@@ -94,7 +122,11 @@ fn dist2(a: P2, b: P2) -> f64 {
 /// Whether one edge of `c` (convex, counter-clockwise) has all of `p` on its outside or on
 /// it: then `p` and `c` share no area.
 pub fn separated(p: &[P2], c: &[P2]) -> bool {
-    let c = trusted(p, c);
+    separated_trusted(p, &trusted(p, c))
+}
+
+/// [`separated`] with `c` already [`trusted`] against `p`.
+fn separated_trusted(p: &[P2], c: &[P2]) -> bool {
     let n = c.len();
     n < 3
         || (0..n).any(|i| {
@@ -107,7 +139,26 @@ pub fn separated(p: &[P2], c: &[P2]) -> bool {
 /// of twice-area ≤ `min_twice_area` dropped. Returns false when `c` does not overlap `p`
 /// (then `p` itself is appended).
 pub fn subtract(p: &[P2], c: &[P2], min_twice_area: f64, out: &mut Vec<Vec<P2>>) -> bool {
+    subtract_trusted(p, &trusted(p, c), min_twice_area, out)
+}
+
+/// [`separated`] then, unless separated, [`subtract`] (`c` made [`trusted`] once for both):
+/// `None` when separated (nothing appended), else what [`subtract`] returns.
+pub fn subtract_unless_separated(
+    p: &[P2],
+    c: &[P2],
+    min_twice_area: f64,
+    out: &mut Vec<Vec<P2>>,
+) -> Option<bool> {
     let c = trusted(p, c);
+    if separated_trusted(p, &c) {
+        return None;
+    }
+    Some(subtract_trusted(p, &c, min_twice_area, out))
+}
+
+/// [`subtract`] with `c` already [`trusted`] against `p`.
+fn subtract_trusted(p: &[P2], c: &[P2], min_twice_area: f64, out: &mut Vec<Vec<P2>>) -> bool {
     let n = c.len();
     if n < 3 {
         out.push(p.to_vec());
@@ -115,13 +166,14 @@ pub fn subtract(p: &[P2], c: &[P2], min_twice_area: f64, out: &mut Vec<Vec<P2>>)
     }
     let mut rest: Vec<P2> = p.to_vec();
     let start = out.len();
+    let mut fs: Vec<f64> = Vec::with_capacity(p.len() + n);
     for i in 0..n {
         let k = left_of(c[i], c[(i + 1) % n]);
-        let f = |q: &P2| k[0] + k[1] * q[0] + k[2] * q[1];
-        let (lo, hi) = rest
+        fs.clear();
+        fs.extend(rest.iter().map(|q| k[0] + k[1] * q[0] + k[2] * q[1]));
+        let (lo, hi) = fs
             .iter()
-            .map(f)
-            .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), v| {
+            .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), &v| {
                 (a.min(v), b.max(v))
             });
         if lo >= 0.0 {
@@ -138,8 +190,7 @@ pub fn subtract(p: &[P2], c: &[P2], min_twice_area: f64, out: &mut Vec<Vec<P2>>)
             out.push(rest);
             return true;
         }
-        let outside = clip(&rest, [-k[0], -k[1], -k[2]]);
-        let inside = clip(&rest, k);
+        let (inside, outside) = split(&rest, &fs);
         if twice_area(&outside) > min_twice_area {
             out.push(outside);
         }
@@ -202,6 +253,26 @@ mod tests {
         let mut out = Vec::new();
         subtract(&p, &square(2.0, 0.0, 1.0), 1e-18, &mut out);
         assert!((total(&out) - 4.0).abs() < 1e-14);
+    }
+
+    /// One pass gives what two clips give, bit for bit, on random lines through a polygon.
+    #[test]
+    fn split_is_two_clips() {
+        let p = vec![[0.1, -0.3], [1.7, 0.2], [1.3, 1.9], [-0.4, 1.1]];
+        let mut seed = 7u64;
+        let mut rnd = || {
+            seed = seed
+                .wrapping_mul(6364136223846793005)
+                .wrapping_add(1442695040888963407);
+            (seed >> 11) as f64 / (1u64 << 53) as f64 * 4.0 - 2.0
+        };
+        for _ in 0..1000 {
+            let k = [rnd(), rnd(), rnd()];
+            let fs: Vec<f64> = p.iter().map(|q| k[0] + k[1] * q[0] + k[2] * q[1]).collect();
+            let (inside, outside) = split(&p, &fs);
+            assert_eq!(inside, clip(&p, k));
+            assert_eq!(outside, clip(&p, [-k[0], -k[1], -k[2]]));
+        }
     }
 
     #[test]

@@ -560,11 +560,15 @@ fn cut_with(
         let mut k = 0;
         let n_before = boxed.len();
         while k < n_before.min(boxed.len()) {
-            let overlap = clip2d::boxes_overlap(&boxed[k].1, &sb)
-                && !(separate && clip2d::separated(&boxed[k].0, s));
-            if overlap {
+            if clip2d::boxes_overlap(&boxed[k].1, &sb) {
                 cut.clear();
-                if clip2d::subtract(&boxed[k].0, s, min_area, &mut cut) {
+                let cut_off = if separate {
+                    clip2d::subtract_unless_separated(&boxed[k].0, s, min_area, &mut cut)
+                        .unwrap_or(false)
+                } else {
+                    clip2d::subtract(&boxed[k].0, s, min_area, &mut cut)
+                };
+                if cut_off {
                     // Replace piece k by the first new piece, append the rest.
                     let mut new = cut.drain(..).map(|q| {
                         let b = clip2d::bbox(&q);

@@ -9,7 +9,6 @@ use glam::DVec3;
 use illum::geometry::bvh::Triangle;
 use illum::light::{Light, SunLight};
 use illum::shadow::{Evaluation, Occluders, ShadowOptions};
-use std::f64::consts::PI;
 use std::path::Path;
 
 /// The shadowed value by the midpoint rule on an `m` × `m` grid over the square about the

@@ -100,9 +100,14 @@ const MIN_EDGE: f64 = 1e-9;
 /// to rounding where it meets `p`, with every edge long enough to give a direction. Fewer
 /// than 3 vertices: `c` has no area. (Relative to `p`, not to `c`: an occluder projected far
 /// out is huge, and merging at its scale would move it where it meets `p`.)
-fn trusted(p: &[P2], c: &[P2]) -> Vec<P2> {
+fn trusted<'a>(p: &[P2], c: &'a [P2]) -> std::borrow::Cow<'a, [P2]> {
     let (lo, hi) = bbox(p);
     let min2 = (MIN_EDGE * (hi[0] - lo[0]).max(hi[1] - lo[1])).powi(2);
+    let n = c.len();
+    // Usually no two neighbours are that close: `c` itself, without a copy.
+    if n > 0 && (0..n).all(|i| dist2(c[i], c[(i + 1) % n]) > min2) {
+        return std::borrow::Cow::Borrowed(c);
+    }
     let mut kept: Vec<P2> = Vec::with_capacity(c.len());
     for &v in c {
         if kept.last().is_none_or(|&l| dist2(l, v) > min2) {
@@ -112,20 +117,15 @@ fn trusted(p: &[P2], c: &[P2]) -> Vec<P2> {
     while kept.len() > 1 && dist2(kept[0], kept[kept.len() - 1]) <= min2 {
         kept.pop();
     }
-    kept
+    std::borrow::Cow::Owned(kept)
 }
 
 fn dist2(a: P2, b: P2) -> f64 {
     (a[0] - b[0]).powi(2) + (a[1] - b[1]).powi(2)
 }
 
-/// Whether one edge of `c` (convex, counter-clockwise) has all of `p` on its outside or on
-/// it: then `p` and `c` share no area.
-pub fn separated(p: &[P2], c: &[P2]) -> bool {
-    separated_trusted(p, &trusted(p, c))
-}
-
-/// [`separated`] with `c` already [`trusted`] against `p`.
+/// Whether one edge of `c` (convex, counter-clockwise, already [`trusted`] against `p`) has
+/// all of `p` on its outside or on it: then `p` and `c` share no area.
 fn separated_trusted(p: &[P2], c: &[P2]) -> bool {
     let n = c.len();
     n < 3
@@ -142,7 +142,7 @@ pub fn subtract(p: &[P2], c: &[P2], min_twice_area: f64, out: &mut Vec<Vec<P2>>)
     subtract_trusted(p, &trusted(p, c), min_twice_area, out)
 }
 
-/// [`separated`] then, unless separated, [`subtract`] (`c` made [`trusted`] once for both):
+/// Whether `c` is separated from `p` by one of its edges, then, unless it is, [`subtract`] (`c` made [`trusted`] once for both):
 /// `None` when separated (nothing appended), else what [`subtract`] returns.
 pub fn subtract_unless_separated(
     p: &[P2],
@@ -226,7 +226,7 @@ mod tests {
         let mut out = Vec::new();
         assert!(subtract(&p, &c, 1e-18, &mut out));
         assert!(out.is_empty(), "{out:?}");
-        assert!(!separated(&p, &c));
+        assert!(!separated_trusted(&p, &trusted(&p, &c)));
     }
 
     #[test]

@@ -696,8 +696,8 @@ pub(super) fn sun_cover(occ: &Occluders, p: DVec3, n: DVec3, axis: DVec3, half_r
 /// The fraction of the projected solid angle of the disk of radius `rho` (in the gnomonic
 /// plane, weight coefficients `c`, see `sun_disk`) that the `visible` pieces of `square`
 /// (which holds the disk) cover, both clipped to the receiver's horizon (c₀ + c₁ x + c₂ y ≥
-/// 0) and to the ground's (`ground`: the z of the direction, up to a positive factor);
-/// `None` when nothing of the disk is above them.
+/// 0) and to the ground's (`ground`: the z of the direction, up to a positive factor), 0
+/// below 10⁻¹²; `None` when nothing of the disk is above them.
 fn disk_fraction(
     square: &[P2],
     visible: &[Vec<P2>],
@@ -717,5 +717,10 @@ fn disk_fraction(
         return None;
     }
     let seen: f64 = visible.iter().map(|q| weight(q)).sum();
+    // What is left below 10⁻¹² of the disk is the cut's rounding where shadows meet (a room's
+    // corner seen edge-on left 2·10⁻¹⁴): hidden.
+    if seen <= 1e-12 * whole {
+        return Some(0.0);
+    }
     Some((seen / whole).clamp(0.0, 1.0))
 }

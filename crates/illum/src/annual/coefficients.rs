@@ -68,19 +68,40 @@ pub(super) fn for_each_node(
         let panes = occ
             .filter(|o| o.panes_in_view(&piece, p, n, ground))
             .and_then(|o| Some((o.panes()?, o.epsilon())));
+        let through = panes.and_then(|(g, eps)| panes_of_piece(g, &piece, p + n * eps, eps, real));
         for (w, dw) in VisibleSky::single(piece).nodes(None) {
             let w = real(w);
             let c = n.dot(w);
             if c <= 0.0 {
                 continue;
             }
-            let tau = panes.map_or(1.0, |(g, eps)| {
-                g.transmittance(p + n * eps, w, eps, f64::INFINITY)
-            });
+            let tau = match (panes, &through) {
+                (Some((g, _)), Some(k)) => g.transmittance_through(k, w),
+                (Some((g, eps)), None) => g.transmittance(p + n * eps, w, eps, f64::INFINITY),
+                (None, _) => 1.0,
+            };
             f(w, c * dw * tau);
         }
     }
     Ok(())
+}
+
+/// The panes crossed by every ray from `o` through the sky piece (its corners' real
+/// directions by `real`), when every pane is crossed by all of them or by none: then one τ(θ)
+/// product per node replaces a ray per node ([`crate::glazing::Panes::crossed_by_cone`]).
+fn panes_of_piece(
+    g: &crate::glazing::Panes,
+    piece: &SkyPiece,
+    o: DVec3,
+    eps: f64,
+    real: impl Fn(DVec3) -> DVec3,
+) -> Option<Vec<usize>> {
+    let corners: Vec<DVec3> = piece
+        .polygon
+        .iter()
+        .map(|&q| real(piece.face.direction(q).normalize()))
+        .collect();
+    g.crossed_by_cone(o, &corners, eps)
 }
 
 /// The direct daylight coefficients of a receiver on `grid` (added to `out[..grid.len()]`)

@@ -205,11 +205,8 @@ impl Horizontal {
     /// the grid's nodes, if it has a usable distribution (the nodes' relative luminances are
     /// computed once, for the scale and the values).
     fn scaled(&self, shape: Sky, e: f64) -> Option<(Sky, Vec<f64>)> {
-        let mut rel: Vec<f64> = self
-            .dirs
-            .iter()
-            .map(|w| shape.relative_luminance(*w))
-            .collect();
+        let mut rel = Vec::with_capacity(self.dirs.len());
+        shape.relative_luminances(&self.dirs, &mut rel);
         let unit: f64 = rel.iter().zip(&self.coefficients).map(|(l, c)| l * c).sum();
         let usable = shape.relative_luminance(DVec3::Z) > 0.0 && unit > 0.0 && unit.is_finite();
         usable.then(|| {
@@ -291,8 +288,10 @@ fn multipliers(h: &LitHour, layout: &Layout, at_nodes: &[f64], out: &mut [f64]) 
     out.fill(0.0);
     if let Some(sky) = &h.sky {
         out[..at_nodes.len()].copy_from_slice(at_nodes);
-        for (k, w) in layout.indirect_dirs.iter().enumerate() {
-            out[layout.indirect_sky + k] = sky.luminance(*w);
+        let mut rel = Vec::with_capacity(layout.indirect_dirs.len());
+        sky.relative_luminances(&layout.indirect_dirs, &mut rel);
+        for (o, r) in out[layout.indirect_sky..].iter_mut().zip(&rel) {
+            *o = sky.zenith_luminance * r;
         }
     }
     out[layout.ground] = h.ground_luminance;

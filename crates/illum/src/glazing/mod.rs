@@ -129,6 +129,8 @@ pub struct Panes {
     pane_of: Vec<usize>,
     /// Per pane: unit normal and glazing.
     panes: Vec<(DVec3, Glazing)>,
+    /// Per pane: its vertices when it is convex (for [`Panes::crossed_by_cone`]), else `None`.
+    convex: Vec<Option<Vec<DVec3>>>,
 }
 
 impl Panes {
@@ -137,8 +139,10 @@ impl Panes {
         let mut tris = Vec::new();
         let mut pane_of = Vec::new();
         let mut panes = Vec::new();
+        let mut convex = Vec::new();
         for (poly, g) in faces {
             let v = poly.vertices();
+            convex.push(is_convex(v, poly.normal()).then(|| v.to_vec()));
             for t in poly.triangulate() {
                 tris.push(Triangle::new(v[t[0]], v[t[1]], v[t[2]]));
                 pane_of.push(panes.len());
@@ -150,6 +154,7 @@ impl Panes {
             tris,
             pane_of,
             panes,
+            convex,
         }
     }
 
@@ -161,6 +166,35 @@ impl Panes {
     /// The hierarchy of the panes' triangles.
     pub fn bvh(&self) -> &Bvh {
         &self.bvh
+    }
+
+    /// The panes (indices, ascending) that every ray from `o` along a direction of the convex
+    /// cone spanned by the unit vectors `dirs` crosses beyond `t_min` (m), when each pane is
+    /// shown to be crossed by all of those rays or by none; `None` when that could not be
+    /// shown (a pane that is not convex, a cone across a pane's edge, a pane through `o`):
+    /// then each ray needs [`Panes::transmittance`]. Directions within 10⁻⁷ rad of a pane's
+    /// edge count as on it.
+    pub fn crossed_by_cone(&self, o: DVec3, dirs: &[DVec3], t_min: f64) -> Option<Vec<usize>> {
+        let mut crossed = Vec::new();
+        for (k, v) in self.convex.iter().enumerate() {
+            if cone_meets_pane(v.as_deref()?, self.panes[k].0, o, dirs, t_min)? {
+                crossed.push(k);
+            }
+        }
+        Some(crossed)
+    }
+
+    /// The product of τ(θ) of the panes `crossed` (from [`Panes::crossed_by_cone`]) for a
+    /// ray along `d`: what [`Panes::transmittance`] gives for a ray of that cone.
+    pub fn transmittance_through(&self, crossed: &[usize], d: DVec3) -> f64 {
+        let dn = d.normalize();
+        crossed
+            .iter()
+            .map(|&k| {
+                let (n, g) = self.panes[k];
+                g.transmittance(n.dot(dn))
+            })
+            .product()
     }
 
     /// The product of τ(θ) of the panes that the ray `o + t d` crosses for t in
@@ -195,6 +229,54 @@ impl Panes {
             })
             .product()
     }
+}
+
+/// Whether the planar polygon `v` (unit normal `n`) is convex: every turn the same way.
+fn is_convex(v: &[DVec3], n: DVec3) -> bool {
+    let k = v.len();
+    k >= 3
+        && (0..k).all(|i| {
+            let (a, b, c) = (v[i], v[(i + 1) % k], v[(i + 2) % k]);
+            (b - a).cross(c - b).dot(n) > 0.0
+        })
+}
+
+/// Angular margin of [`Panes::crossed_by_cone`], radians: a cone vertex within it of a
+/// pane's edge counts as on the edge (a region seen through an opening has its vertices on
+/// the opening's edges).
+const CONE_MARGIN: f64 = 1e-7;
+
+/// Whether every direction of the convex cone spanned by `dirs` (from `o`) meets the convex
+/// pane `v` at a parameter above `t_min` (`Some(true)`), none does (`Some(false)`), or
+/// neither could be shown (`None`).
+fn cone_meets_pane(v: &[DVec3], n: DVec3, o: DVec3, dirs: &[DVec3], t_min: f64) -> Option<bool> {
+    let h = n.dot(v[0] - o);
+    // The plane through the origin, or so near it that t_min matters: undecided.
+    let reach = v.iter().map(|q| (*q - o).length()).fold(0.0, f64::max);
+    if h.abs() <= 4.0 * t_min.max(1e-12 * reach) {
+        return None;
+    }
+    let centre = v.iter().copied().sum::<DVec3>() / v.len() as f64 - o;
+    let mut all_inside = true;
+    for i in 0..v.len() {
+        let m = (v[i] - o).cross(v[(i + 1) % v.len()] - o);
+        let len = m.length();
+        if len <= 0.0 {
+            return None;
+        }
+        let m = m * (m.dot(centre).signum() / len);
+        let sides: Vec<f64> = dirs.iter().map(|d| m.dot(*d)).collect();
+        if sides.iter().all(|&x| x <= CONE_MARGIN) {
+            return Some(false);
+        }
+        all_inside &= sides.iter().all(|&x| x >= -CONE_MARGIN);
+    }
+    // Inside every edge plane: towards the pane (h and n·d of one sign), hit beyond t_min.
+    let ahead = dirs.iter().all(|d| {
+        let nd = n.dot(*d);
+        nd * h > 0.0 && h / nd > 2.0 * t_min * d.length()
+    });
+    (all_inside && ahead).then_some(true)
 }
 
 /// The planes (n, d), n·x + d ≥ 0 inside, of a thin box about the segment of the ray from
@@ -263,6 +345,52 @@ mod tests {
         for k in 1..90 {
             let c = (k as f64).to_radians().cos();
             assert!((absorbing_slab(c, 1.0) - slab_transmittance(c)).abs() < 1e-14);
+        }
+    }
+
+    /// A cone seen through a pane (its corners on the pane's edges) crosses it; a cone beside
+    /// it crosses none; a cone across an edge is undecided; τ through the cone's panes is
+    /// the per-ray value, bit for bit.
+    #[test]
+    fn cones_through_beside_and_across_panes() {
+        let square = |z: f64| {
+            Polygon::new(vec![
+                DVec3::new(-1.0, -1.0, z),
+                DVec3::new(1.0, -1.0, z),
+                DVec3::new(1.0, 1.0, z),
+                DVec3::new(-1.0, 1.0, z),
+            ])
+            .unwrap()
+        };
+        let (a, b) = (square(1.0), square(2.0));
+        let g = Glazing::new(0.7).unwrap();
+        let p = Panes::new([(&a, g), (&b, g)]);
+        let corners = |x0: f64, x1: f64, y0: f64, y1: f64| -> Vec<DVec3> {
+            [(x0, y0), (x1, y0), (x1, y1), (x0, y1)]
+                .iter()
+                .map(|&(x, y)| DVec3::new(x, y, 1.0).normalize())
+                .collect()
+        };
+        // Through the upper pane's outline (the lower one seen whole around it).
+        let through = corners(-0.5, 0.5, -0.5, 0.5);
+        assert_eq!(p.crossed_by_cone(DVec3::ZERO, &through, 1e-9), Some(vec![0, 1]));
+        let outline = corners(-1.0, 1.0, -1.0, 1.0);
+        assert_eq!(p.crossed_by_cone(DVec3::ZERO, &outline, 1e-9), None);
+        let beside = corners(3.0, 4.0, -0.5, 0.5);
+        assert_eq!(p.crossed_by_cone(DVec3::ZERO, &beside, 1e-9), Some(vec![]));
+        let across = corners(0.2, 0.8, -0.2, 0.2);
+        assert_eq!(p.crossed_by_cone(DVec3::ZERO, &across, 1e-9), None);
+        // From z = 1.5: only the upper pane, its outline exactly.
+        let o = DVec3::new(0.0, 0.0, 1.5);
+        let up = corners(-2.0, 2.0, -2.0, 2.0);
+        assert_eq!(p.crossed_by_cone(o, &up, 1e-9), Some(vec![1]));
+        for k in 0..50 {
+            let (x, y) = (-0.45 + 0.018 * k as f64, 0.4 - 0.016 * k as f64);
+            let d = DVec3::new(x, y, 1.0).normalize();
+            let ray = p.transmittance(DVec3::ZERO, d, 1e-9, f64::INFINITY);
+            assert_eq!(p.transmittance_through(&[0, 1], d).to_bits(), ray.to_bits());
+            let ray = p.transmittance(o, d * 2.0, 1e-9, f64::INFINITY);
+            assert_eq!(p.transmittance_through(&[1], d * 2.0).to_bits(), ray.to_bits());
         }
     }
 

@@ -344,6 +344,36 @@ impl Sky {
         self.unnormalised(w) * self.norm
     }
 
+    /// [`Sky::relative_luminance`] of every unit direction of `dirs`, into `out` (cleared
+    /// first): the same values, bit for bit, with the gradation term 1 + a exp(b / cos Z) of
+    /// the CIE and Perez models computed once per run of consecutive directions of the same
+    /// altitude (the rings of a sky grid) instead of once per direction.
+    pub fn relative_luminances(&self, dirs: &[DVec3], out: &mut Vec<f64>) {
+        out.clear();
+        let [a, b, c, d, e] = self.params;
+        let perez = matches!(self.model, SkyModel::Perez { .. });
+        if !perez {
+            out.extend(dirs.iter().map(|w| self.relative_luminance(*w)));
+            return;
+        }
+        // (cos Z, its gradation term) of the last direction: a ring shares w.z exactly.
+        let mut last = (f64::NAN, 1.0);
+        out.extend(dirs.iter().map(|w| {
+            if w.z < 0.0 {
+                return 0.0;
+            }
+            let cz = w.z.clamp(0.0, 1.0);
+            if cz.to_bits() != last.0.to_bits() {
+                let g = if cz <= 0.0 { 1.0 } else { 1.0 + a * (b / cz).exp() };
+                last = (cz, g);
+            }
+            let cos_chi = w.dot(self.sun).clamp(-1.0, 1.0);
+            let chi = cos_chi.acos();
+            let f = 1.0 + c * (d * chi).exp() + e * cos_chi * cos_chi;
+            (f * last.1).max(0.0) * self.norm
+        }));
+    }
+
     /// L(ω), cd/m² (or W/(m²·sr)).
     pub fn luminance(&self, w: DVec3) -> f64 {
         self.zenith_luminance * self.relative_luminance(w)
@@ -485,6 +515,29 @@ mod tests {
         let near = t13.relative_luminance(direction(47.0, 180.0));
         let far = t13.relative_luminance(direction(45.0, 0.0));
         assert!(near > 5.0 * far, "{near} {far}");
+    }
+
+    #[test]
+    fn batched_luminances_are_the_pointwise_ones() {
+        let clear = SkyModel::perez_from_irradiance(100.0, 850.0, 40.0, 1361.0).unwrap();
+        let over = SkyModel::perez_from_irradiance(200.0, 20.0, 70.0, 1361.0).unwrap();
+        // Rings of equal altitude (the order of a sky grid), a direction below the horizon.
+        let mut dirs = vec![DVec3::new(0.6, 0.0, -0.8)];
+        for ring in 0..12 {
+            for j in 0..24 {
+                dirs.push(direction(90.0 - 7.5 * ring as f64, 15.0 * j as f64));
+            }
+        }
+        dirs.push(DVec3::Z);
+        for model in [clear, over, SkyModel::CieOvercast, SkyModel::Cie(12)] {
+            let s = Sky::new(model, 40.0, 160.0);
+            let mut got = Vec::new();
+            s.relative_luminances(&dirs, &mut got);
+            assert_eq!(got.len(), dirs.len());
+            for (w, g) in dirs.iter().zip(&got) {
+                assert_eq!(g.to_bits(), s.relative_luminance(*w).to_bits(), "{w}");
+            }
+        }
     }
 
     #[test]

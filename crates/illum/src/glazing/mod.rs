@@ -205,11 +205,11 @@ impl Panes {
             return 1.0;
         };
         let dn = d.normalize();
-        let mut crossed: Vec<usize> = Vec::new();
+        let mut crossed = Crossed::default();
         let mut test = |i: usize, tri: &Triangle| {
             let pane = self.pane_of[i];
             let hit = || ray.intersect(tri).is_some_and(|t| t > t_min && t < t_max);
-            if !crossed.contains(&pane) && hit() {
+            if !crossed.contains(pane) && hit() {
                 crossed.push(pane);
             }
         };
@@ -223,11 +223,39 @@ impl Panes {
         }
         crossed
             .iter()
-            .map(|&k| {
+            .map(|k| {
                 let (n, g) = self.panes[k];
                 g.transmittance(n.dot(dn))
             })
             .product()
+    }
+}
+
+/// The panes a ray crosses, each once, in the order found: the first few without a heap
+/// allocation (a shadow ray per sensor and hour crosses one or two).
+#[derive(Default)]
+struct Crossed {
+    few: [usize; 4],
+    count: usize,
+    more: Vec<usize>,
+}
+
+impl Crossed {
+    fn contains(&self, pane: usize) -> bool {
+        self.few[..self.count].contains(&pane) || self.more.contains(&pane)
+    }
+
+    fn push(&mut self, pane: usize) {
+        if self.count < self.few.len() {
+            self.few[self.count] = pane;
+            self.count += 1;
+        } else {
+            self.more.push(pane);
+        }
+    }
+
+    fn iter(&self) -> impl Iterator<Item = usize> + '_ {
+        self.few[..self.count].iter().chain(&self.more).copied()
     }
 }
 

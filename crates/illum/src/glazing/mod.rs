@@ -401,7 +401,10 @@ mod tests {
         };
         // Through the upper pane's outline (the lower one seen whole around it).
         let through = corners(-0.5, 0.5, -0.5, 0.5);
-        assert_eq!(p.crossed_by_cone(DVec3::ZERO, &through, 1e-9), Some(vec![0, 1]));
+        assert_eq!(
+            p.crossed_by_cone(DVec3::ZERO, &through, 1e-9),
+            Some(vec![0, 1])
+        );
         let outline = corners(-1.0, 1.0, -1.0, 1.0);
         assert_eq!(p.crossed_by_cone(DVec3::ZERO, &outline, 1e-9), None);
         let beside = corners(3.0, 4.0, -0.5, 0.5);
@@ -418,7 +421,10 @@ mod tests {
             let ray = p.transmittance(DVec3::ZERO, d, 1e-9, f64::INFINITY);
             assert_eq!(p.transmittance_through(&[0, 1], d).to_bits(), ray.to_bits());
             let ray = p.transmittance(o, d * 2.0, 1e-9, f64::INFINITY);
-            assert_eq!(p.transmittance_through(&[1], d * 2.0).to_bits(), ray.to_bits());
+            assert_eq!(
+                p.transmittance_through(&[1], d * 2.0).to_bits(),
+                ray.to_bits()
+            );
         }
     }
 

@@ -364,7 +364,11 @@ impl Sky {
             }
             let cz = w.z.clamp(0.0, 1.0);
             if cz.to_bits() != last.0.to_bits() {
-                let g = if cz <= 0.0 { 1.0 } else { 1.0 + a * (b / cz).exp() };
+                let g = if cz <= 0.0 {
+                    1.0
+                } else {
+                    1.0 + a * (b / cz).exp()
+                };
                 last = (cz, g);
             }
             let cos_chi = w.dot(self.sun).clamp(-1.0, 1.0);

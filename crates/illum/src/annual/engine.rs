@@ -253,23 +253,11 @@ impl AnnualPrepared {
                 Ok(row)
             })
             .collect::<Result<_, Fragmented>>()?;
-        let columns: Vec<Vec<f64>> = (0..basis)
-            .into_par_iter()
-            .map(|b| {
-                let d: Vec<f64> = direct.iter().map(|r| r[b]).collect();
-                let m = t.exitance(&d);
-                progress.tick(1);
-                m
-            })
-            .collect::<Result<_, RadiosityError>>()?;
+        let flat: Vec<f64> = direct.concat();
+        let exitance = t.exitances(&flat, basis)?;
+        progress.tick(basis as u64);
         if progress.cancelled() {
             return Err(Cancelled.into());
-        }
-        let mut exitance = vec![0.0; patches.len() * basis];
-        for (b, col) in columns.iter().enumerate() {
-            for (i, m) in col.iter().enumerate() {
-                exitance[i * basis + b] = *m;
-            }
         }
         Ok(Indirect {
             transfer: t,

@@ -201,18 +201,22 @@ struct Horizontal {
 }
 
 impl Horizontal {
-    /// `shape` scaled to the horizontal illuminance `e` on the grid, with its luminance at
-    /// the grid's nodes, if it has a usable distribution (the nodes' relative luminances are
-    /// computed once, for the scale and the values).
-    fn scaled(&self, shape: Sky, e: f64) -> Option<(Sky, Vec<f64>)> {
-        let mut rel = Vec::with_capacity(self.dirs.len());
-        shape.relative_luminances(&self.dirs, &mut rel);
-        let unit: f64 = rel.iter().zip(&self.coefficients).map(|(l, c)| l * c).sum();
+    /// `shape` scaled to the horizontal illuminance `e` on the grid, if it has a usable
+    /// distribution, with its luminance at the grid's nodes in `at_nodes` (the nodes'
+    /// relative luminances are computed once, for the scale and the values; unscaled when
+    /// unusable).
+    fn scaled(&self, shape: Sky, e: f64, at_nodes: &mut Vec<f64>) -> Option<Sky> {
+        shape.relative_luminances(&self.dirs, at_nodes);
+        let unit: f64 = at_nodes
+            .iter()
+            .zip(&self.coefficients)
+            .map(|(l, c)| l * c)
+            .sum();
         let usable = shape.relative_luminance(DVec3::Z) > 0.0 && unit > 0.0 && unit.is_finite();
         usable.then(|| {
             let lz = e / unit;
-            rel.iter_mut().for_each(|l| *l *= lz);
-            (shape.with_zenith_luminance(lz), rel)
+            at_nodes.iter_mut().for_each(|l| *l *= lz);
+            shape.with_zenith_luminance(lz)
         })
     }
 }
@@ -239,6 +243,9 @@ fn lit_hour(
     let to_sun = crate::sun_sky::sky::direction(zenith, pos.azimuth_deg);
     let half = HALF_ANGLE_1AU_DEG / pos.distance_au;
     let sun = (dn > 0.0).then(|| SunLight::new(to_sun, half, dn));
+    // The direct grid's node luminances go straight into the hour's multipliers (one
+    // allocation per hour).
+    let mut m = Vec::with_capacity(layout.width);
     let sky = (dh > 0.0).then(|| {
         let i0 = r
             .extraterrestrial_dni_w_m2
@@ -247,52 +254,53 @@ fn lit_hour(
         let (dni, dhi) = (r.dni_w_m2.unwrap_or(0.0), r.dhi_w_m2.unwrap_or(0.0));
         let perez = SkyModel::perez_from_irradiance(dhi, dni.min(i0), zenith, i0)
             .ok()
-            .and_then(|m| horizontal.scaled(Sky::new(m, zenith, pos.azimuth_deg), dh));
+            .and_then(|s| horizontal.scaled(Sky::new(s, zenith, pos.azimuth_deg), dh, &mut m));
         perez.unwrap_or_else(|| {
             tally.overcast_fallback += 1;
             let shape = Sky::new(SkyModel::CieOvercast, zenith, pos.azimuth_deg);
-            horizontal.scaled(shape, dh).unwrap_or_else(|| {
-                let at = horizontal
-                    .dirs
-                    .iter()
-                    .map(|w| shape.luminance(*w))
-                    .collect();
-                (shape, at)
+            horizontal.scaled(shape, dh, &mut m).unwrap_or_else(|| {
+                m.clear();
+                m.extend(horizontal.dirs.iter().map(|w| shape.luminance(*w)));
+                shape
             })
         })
     });
-    let (sky, at_nodes) = match sky {
-        Some((s, v)) => (Some(s), v),
-        None => (None, Vec::new()),
-    };
     let global = dh + dn * to_sun.z.max(0.0);
     let mut lit = LitHour {
         record,
         sun,
         sky,
         ground_luminance: opt.ground_reflectance * global / PI,
-        multipliers: vec![0.0; layout.width],
+        multipliers: Vec::new(),
     };
-    let mut m = std::mem::take(&mut lit.multipliers);
-    multipliers(&lit, layout, &at_nodes, &mut m);
+    multipliers(&lit, layout, &mut m);
     lit.multipliers = m;
     let dh = if lit.sky.is_some() { dh } else { 0.0 };
     Some((lit, dh))
 }
 
+thread_local! {
+    /// The indirect grid's relative sky luminances of the hour being computed (one buffer
+    /// per thread, not one per hour).
+    static INDIRECT_REL: std::cell::RefCell<Vec<f64>> = const { std::cell::RefCell::new(Vec::new()) };
+}
+
 /// The hour's multipliers of the coefficients, in the layout of [`Layout`]: sky luminance at
-/// the direct grid's nodes (`at_nodes`, already computed), at the indirect grid's nodes, the
-/// ground's luminance, and the sun's direct normal value spread over the indirect grid's
-/// nodes by the basis weights.
-fn multipliers(h: &LitHour, layout: &Layout, at_nodes: &[f64], out: &mut [f64]) {
-    out.fill(0.0);
+/// the direct grid's nodes (already in `out`, empty without a sky), at the indirect grid's
+/// nodes, the ground's luminance, and the sun's direct normal value spread over the indirect
+/// grid's nodes by the basis weights; `out` ends `layout.width` long.
+fn multipliers(h: &LitHour, layout: &Layout, out: &mut Vec<f64>) {
+    if h.sky.is_none() {
+        out.clear();
+    }
+    out.resize(layout.width, 0.0);
     if let Some(sky) = &h.sky {
-        out[..at_nodes.len()].copy_from_slice(at_nodes);
-        let mut rel = Vec::with_capacity(layout.indirect_dirs.len());
-        sky.relative_luminances(&layout.indirect_dirs, &mut rel);
-        for (o, r) in out[layout.indirect_sky..].iter_mut().zip(&rel) {
-            *o = sky.zenith_luminance * r;
-        }
+        INDIRECT_REL.with_borrow_mut(|rel| {
+            sky.relative_luminances(&layout.indirect_dirs, rel);
+            for (o, r) in out[layout.indirect_sky..].iter_mut().zip(rel.iter()) {
+                *o = sky.zenith_luminance * r;
+            }
+        });
     }
     out[layout.ground] = h.ground_luminance;
     if let Some(sun) = &h.sun {

@@ -5,11 +5,17 @@
 use super::form_factor::{
     column_weights, form_factors, point_factors, FaceSet, FaceVisibility, PatchRuns, Rows,
 };
-use super::solve::{iterate, Coarse, System};
+use super::solve::{iterate, lu_solve, Coarse, System};
 use super::{mesh, Patch, RadiosityError, RadiosityOptions, ReflectingSurface};
 use crate::progress::Progress;
 use crate::shadow::Occluders;
 use glam::DVec3;
+use rayon::prelude::*;
+
+/// Most patches for which [`Transfer::new`] factors the dense n × n matrix I − F W once (8 n²
+/// bytes: 32 MB at the limit) so that each solution is one back-substitution; above it every
+/// solution iterates.
+const DENSE_MAX_PATCHES: usize = 2000;
 
 /// The interreflection operator of a set of reflecting surfaces: patches (an unrefined mesh
 /// at `max_patch_area`) and their form factors. Solutions for any direct light by
@@ -21,6 +27,8 @@ pub struct Transfer {
     w: Vec<f64>,
     coarse: Coarse,
     opt: RadiosityOptions,
+    /// LU factors of I − F W, up to `DENSE_MAX_PATCHES` patches.
+    dense: Option<Dense>,
 }
 
 impl std::fmt::Debug for Transfer {
@@ -62,6 +70,7 @@ impl Transfer {
             w: &w,
             direct: &[],
         })?;
+        let dense = (patches.len() <= DENSE_MAX_PATCHES).then(|| Dense::new(&rows, &w));
         Ok(Transfer {
             patches,
             faces,
@@ -69,6 +78,7 @@ impl Transfer {
             w,
             coarse,
             opt: *opt,
+            dense,
         })
     }
 
@@ -87,7 +97,8 @@ impl Transfer {
     }
 
     /// The exitance Mⱼ = ρⱼ Eⱼ of every patch for the direct illuminance `direct` (one per
-    /// patch, lx or W/m²): E = D + F W E solved to the options' tolerance (× the flux the
+    /// patch, lx or W/m²): E = D + F W E solved exactly (to rounding) by LU factors up to 2000
+    /// patches, above them to the options' tolerance (× the flux the
     /// patches receive).
     pub fn exitance(&self, direct: &[f64]) -> Result<Vec<f64>, RadiosityError> {
         let received: f64 = self
@@ -99,20 +110,59 @@ impl Transfer {
         if received <= 0.0 {
             return Ok(vec![0.0; self.patches.len()]);
         }
-        let sys = self.system(direct);
-        let it = iterate(
-            &sys,
-            &self.coarse,
-            self.opt.tolerance * received,
-            &self.opt,
-            &crate::progress::Silent,
-        )?;
+        let e = match &self.dense {
+            Some(lu) => lu.solve(direct),
+            None => self.iterated(direct, received)?,
+        };
         Ok(self
             .patches
             .iter()
-            .zip(&it.total)
+            .zip(&e)
             .map(|(p, e)| p.rho * e)
             .collect())
+    }
+
+    /// [`Transfer::exitance`] for `basis` direct-light vectors at once: `direct` and the
+    /// result patch-major (`direct[i * basis + b]`, lx or W/m²). With the LU factors all
+    /// columns go through one substitution (rows of `basis` values, vectorised); otherwise
+    /// each column iterates, in parallel.
+    pub fn exitances(&self, direct: &[f64], basis: usize) -> Result<Vec<f64>, RadiosityError> {
+        let n = self.patches.len();
+        let Some(lu) = &self.dense else {
+            let columns = (0..basis)
+                .into_par_iter()
+                .map(|b| {
+                    let d: Vec<f64> = (0..n).map(|i| direct[i * basis + b]).collect();
+                    self.exitance(&d)
+                })
+                .collect::<Result<Vec<_>, _>>()?;
+            let mut m = vec![0.0; n * basis];
+            for (b, col) in columns.iter().enumerate() {
+                for (i, v) in col.iter().enumerate() {
+                    m[i * basis + b] = *v;
+                }
+            }
+            return Ok(m);
+        };
+        let mut m = lu.solve_many(direct, basis);
+        for (row, p) in m.chunks_mut(basis.max(1)).zip(&self.patches) {
+            row.iter_mut().for_each(|e| *e *= p.rho);
+        }
+        Ok(m)
+    }
+
+    /// E by the iteration, to the options' tolerance × `received` (lm or W).
+    fn iterated(&self, direct: &[f64], received: f64) -> Result<Vec<f64>, RadiosityError> {
+        let sys = self.system(direct);
+        let limit = self.opt.tolerance * received;
+        let it = iterate(
+            &sys,
+            &self.coarse,
+            limit,
+            &self.opt,
+            &crate::progress::Silent,
+        )?;
+        Ok(it.total)
     }
 
     /// The gathering factors of the receiver at `x` (normal `n`): gᵢ = Ω(i)/π × visibility,
@@ -127,5 +177,205 @@ impl Transfer {
             }
         }
         f
+    }
+}
+
+/// The LU factors (partial pivoting) of the dense row-major matrix I − F W.
+struct Dense {
+    n: usize,
+    lu: Vec<f64>,
+    pivot: Vec<usize>,
+}
+
+impl Dense {
+    /// Builds I − F W from the sparse rows and factors it.
+    fn new(rows: &Rows, w: &[f64]) -> Dense {
+        let n = rows.len();
+        let mut a = vec![0.0; n * n];
+        a.par_chunks_mut(n.max(1)).enumerate().for_each(|(j, aj)| {
+            aj[j] = 1.0;
+            for &(i, f) in &rows[j] {
+                aj[i as usize] -= f as f64 * w[i as usize];
+            }
+        });
+        let (lu, pivot) = lu_factor_rows(a, n);
+        Dense { n, lu, pivot }
+    }
+
+    /// E with (I − F W) E = `direct`.
+    fn solve(&self, direct: &[f64]) -> Vec<f64> {
+        lu_solve(&self.lu, &self.pivot, self.n, direct.to_vec())
+    }
+}
+
+impl Dense {
+    /// E with (I − F W) E = D for `basis` right-hand sides, patch-major (row i holds patch
+    /// i's `basis` values).
+    fn solve_many(&self, direct: &[f64], basis: usize) -> Vec<f64> {
+        let (n, k) = (self.n, basis);
+        let mut x = vec![0.0; n * k];
+        for (r, &p) in self.pivot.iter().enumerate() {
+            x[r * k..(r + 1) * k].copy_from_slice(&direct[p * k..(p + 1) * k]);
+        }
+        for r in 0..n {
+            let (done, rest) = x.split_at_mut(r * k);
+            let xr = &mut rest[..k];
+            for (c, xc) in done.chunks_exact(k).enumerate() {
+                axpy(xr, -self.lu[r * n + c], xc);
+            }
+        }
+        for r in (0..n).rev() {
+            let (head, tail) = x.split_at_mut((r + 1) * k);
+            let xr = &mut head[r * k..];
+            for (c, xc) in tail.chunks_exact(k).enumerate() {
+                axpy(xr, -self.lu[r * n + r + 1 + c], xc);
+            }
+            let d = self.lu[r * n + r];
+            xr.iter_mut()
+                .for_each(|v| *v = if d != 0.0 { *v / d } else { 0.0 });
+        }
+        x
+    }
+}
+
+/// y += a x (same lengths).
+fn axpy(y: &mut [f64], a: f64, x: &[f64]) {
+    if a != 0.0 {
+        for (y, x) in y.iter_mut().zip(x) {
+            *y += a * x;
+        }
+    }
+}
+
+/// LU factorisation with partial pivoting of the row-major n × n matrix `a`, in the layout of
+/// `solve::lu_factor` (unit-lower multipliers below the diagonal, the pivot rows' original
+/// indices), the rows below each pivot updated in parallel.
+fn lu_factor_rows(mut a: Vec<f64>, n: usize) -> (Vec<f64>, Vec<usize>) {
+    let mut pivot: Vec<usize> = (0..n).collect();
+    for c in 0..n {
+        let p = (c..n)
+            .max_by(|&x, &y| a[x * n + c].abs().total_cmp(&a[y * n + c].abs()))
+            .unwrap_or(c);
+        if p != c {
+            let (top, bottom) = a.split_at_mut(p * n);
+            top[c * n..(c + 1) * n].swap_with_slice(&mut bottom[..n]);
+            pivot.swap(p, c);
+        }
+        let (top, rest) = a.split_at_mut((c + 1) * n);
+        let prow = &top[c * n..];
+        let d = prow[c];
+        if d == 0.0 {
+            continue;
+        }
+        rest.par_chunks_mut(n).with_min_len(64).for_each(|row| {
+            let m = row[c] / d;
+            row[c] = m;
+            if m != 0.0 {
+                for (x, u) in row[c + 1..].iter_mut().zip(&prow[c + 1..]) {
+                    *x -= m * u;
+                }
+            }
+        });
+    }
+    (a, pivot)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::geometry::Polygon;
+
+    /// A closed 2 × 1.5 × 1 m box, faces inwards, ρ = 0.3 (floor) to 0.8 (ceiling).
+    fn room() -> Vec<ReflectingSurface> {
+        let v = |x: f64, y: f64, z: f64| DVec3::new(x * 2.0, y * 1.5, z);
+        let quad = |a, b, c, d| Polygon::new(vec![a, b, c, d]).unwrap();
+        let faces = [
+            (
+                quad(v(0., 0., 0.), v(0., 1., 0.), v(1., 1., 0.), v(1., 0., 0.)),
+                0.3,
+            ),
+            (
+                quad(v(0., 0., 1.), v(1., 0., 1.), v(1., 1., 1.), v(0., 1., 1.)),
+                0.8,
+            ),
+            (
+                quad(v(0., 0., 0.), v(1., 0., 0.), v(1., 0., 1.), v(0., 0., 1.)),
+                0.5,
+            ),
+            (
+                quad(v(0., 1., 0.), v(0., 1., 1.), v(1., 1., 1.), v(1., 1., 0.)),
+                0.6,
+            ),
+            (
+                quad(v(0., 0., 0.), v(0., 0., 1.), v(0., 1., 1.), v(0., 1., 0.)),
+                0.7,
+            ),
+            (
+                quad(v(1., 0., 0.), v(1., 1., 0.), v(1., 1., 1.), v(1., 0., 1.)),
+                0.4,
+            ),
+        ];
+        faces
+            .into_iter()
+            .enumerate()
+            .map(|(k, (f, rho))| ReflectingSurface {
+                name: format!("s{k}"),
+                faces: vec![f],
+                reflectance: [rho, 0.0],
+                back_visible: false,
+            })
+            .collect()
+    }
+
+    #[test]
+    fn lu_exitance_matches_the_iteration_and_balances_exactly() {
+        let opt = RadiosityOptions {
+            max_patch_area: 0.05,
+            ..RadiosityOptions::default()
+        };
+        let occ = Occluders::new(Vec::new());
+        let t = Transfer::new(&room(), &occ, &opt, &crate::progress::Silent).unwrap();
+        let n = t.patches.len();
+        assert!(n > 100 && t.dense.is_some(), "{n} patches");
+        // Uneven direct light: a patch at the window wall gets more.
+        let d: Vec<f64> = t
+            .patches
+            .iter()
+            .map(|p| 100.0 + 400.0 * p.centroid().x)
+            .collect();
+        let m = t.exitance(&d).unwrap();
+        let received: f64 = t.patches.iter().zip(&d).map(|(p, d)| p.area * d).sum();
+        let e_it = t.iterated(&d, received).unwrap();
+        // Two columns at once (D and 2 D) give the same as one at a time.
+        let two: Vec<f64> = d.iter().flat_map(|&x| [x, 2.0 * x]).collect();
+        let both = t.exitances(&two, 2).unwrap();
+        for (j, mj) in m.iter().enumerate() {
+            assert!((both[2 * j] - mj).abs() <= 1e-12 * mj, "patch {j}");
+            assert!(
+                (both[2 * j + 1] - 2.0 * mj).abs() <= 1e-12 * mj,
+                "patch {j}"
+            );
+        }
+        // E = D + F W E for E = M / ρ, to 1e-12 of E.
+        let e: Vec<f64> = m.iter().zip(&t.patches).map(|(m, p)| m / p.rho).collect();
+        for (j, row) in t.rows.iter().enumerate() {
+            let fwe: f64 = row
+                .iter()
+                .map(|&(i, f)| f as f64 * t.w[i as usize] * e[i as usize])
+                .sum();
+            assert!((d[j] + fwe - e[j]).abs() <= 1e-12 * e[j], "row {j}");
+        }
+        // The iteration stops at tolerance × received undistributed flux; its error in the
+        // reflected flux is at most that over the least absorbed fraction (1 − 0.8).
+        let diff: f64 = t
+            .patches
+            .iter()
+            .zip(e.iter().zip(&e_it))
+            .map(|(p, (a, b))| p.area * p.rho * (a - b).abs())
+            .sum();
+        assert!(
+            diff <= opt.tolerance * received / 0.2,
+            "{diff} vs {received}"
+        );
     }
 }

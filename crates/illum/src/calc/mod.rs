@@ -187,11 +187,7 @@ pub fn run_prepared(
         if let Some(w) = checks::sparse_floor_warning(scene, k, g, &off_floor) {
             warn(w);
         }
-        let mask: Vec<bool> = inside
-            .iter()
-            .zip(&off_floor)
-            .map(|(a, b)| *a || *b)
-            .collect();
+        let mask = either(&inside, &off_floor);
         let excluded_points: Vec<usize> = (0..mask.len()).filter(|&i| mask[i]).collect();
         let excluded = excluded_points.len();
         let stats = Stats::of(&kept(&values, &mask));
@@ -269,15 +265,13 @@ fn count(shadows: &mut Option<Shadows>, c: Option<ShadowCounts>) {
 /// statistics: those inside or on a solid and those off its room's floor (a floor that is not
 /// a rectangle). One flag per point, in the grid's order (row-major, edge-1 index fastest).
 pub fn excluded_points(scene: &Scene, k: usize, grid: &CalcGrid) -> Vec<bool> {
-    with_off_floor(checks::inside_solids(scene, grid).0, scene, k, grid)
+    let inside = checks::inside_solids(scene, grid).0;
+    either(&inside, &checks::off_floor(scene, k, grid))
 }
 
-/// `inside` with the points off grid `k`'s room floor set too.
-fn with_off_floor(mut inside: Vec<bool>, scene: &Scene, k: usize, g: &CalcGrid) -> Vec<bool> {
-    for (x, off) in inside.iter_mut().zip(checks::off_floor(scene, k, g)) {
-        *x |= off;
-    }
-    inside
+/// Per point: set in `a` or in `b` (the excluded points of [`excluded_points`]).
+fn either(a: &[bool], b: &[bool]) -> Vec<bool> {
+    a.iter().zip(b).map(|(x, y)| *x || *y).collect()
 }
 
 /// The values whose flag in `excluded` is not set (all of them when `excluded` is shorter).

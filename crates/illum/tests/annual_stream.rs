@@ -86,6 +86,9 @@ fn streamed_results_equal_the_whole_matrices_bit_for_bit() {
     let want = p.results(&sc.name, &whole).unwrap();
     let (shaded, counts) = p.shaded(&whole).unwrap();
     assert!(counts[0] > 0, "the blinds close in some hours");
+    // The shades dim the daylight, not the direct sun (ASE with the shades open, LM-83).
+    assert_eq!(shaded.direct_sun, whole.direct_sun);
+    assert!(shaded.total.iter().zip(&whole.total).any(|(s, w)| s < w));
     for slab in [1, 7, 16, 26, 27, 1000] {
         let mut slabs: Vec<Hourly> = Vec::new();
         let got = p

@@ -95,9 +95,10 @@ fn an_array_is_its_luminaires_written_one_by_one_bit_for_bit() {
     );
     let (ra, rb) = (run(&array), run(&single));
     assert!(ra.interreflection.is_some() && ra.shadows.is_some());
-    // Near-field warnings per luminaire, each naming its luminaire.
+    // The near-field warning of the array's luminaires (named "DL i,j" either way), naming
+    // the array.
     assert!(
-        ra.warnings.iter().any(|w| w.starts_with("DL 2,1: ")),
+        ra.warnings.iter().any(|w| w.starts_with("array DL: ")),
         "{:?}",
         ra.warnings
     );

@@ -251,7 +251,8 @@ impl AnnualPrepared {
 }
 
 /// Multiplies the closed hours of every group's rows in `h` (any range of sensors) by the
-/// shade's transmittance, the total and the direct sun alike.
+/// shade's transmittance: the total only. The direct sun stays unshaded: LM-83 computes ASE
+/// (and the rule itself) with the operable shades open.
 fn shade(p: &AnnualPrepared, closed: &[Option<Vec<bool>>], h: &mut Hourly) {
     let Some(sh) = p.options().shading else {
         return;
@@ -264,7 +265,6 @@ fn shade(p: &AnnualPrepared, closed: &[Option<Vec<bool>>], h: &mut Hourly) {
             let k = (s - h.sensors.start) * nh;
             for (hour, _) in c.iter().enumerate().filter(|(_, &x)| x) {
                 h.total[k + hour] *= tau;
-                h.direct_sun[k + hour] *= tau;
             }
         }
     }

@@ -59,20 +59,35 @@ pub(super) fn near_field_warnings(scene: &Scene) -> Vec<String> {
                     .filter(|l| array_of(&l.name) == Some(a))
                     .count();
                 let total: usize = group.iter().map(|&m| near[m].1).sum();
-                let last = near[group[group.len() - 1]].0;
+                let names: Vec<&str> = group.iter().map(|&m| near[m].0).collect();
                 format!(
-                    "array {a}: {} of its {of} luminaires ({name} … {last}) are closer than 5 × their largest luminous dimension ({} m) to receivers ({total} receivers in all, counted once per luminaire): the far-field law is approximate there; consider near_field = 4",
+                    "array {a}: {} of its {of} luminaires ({}) have receivers closer than {} m (5 × the size of a luminous part, {} m; {total} receiver–luminaire pairs): the far-field law is approximate there; {NEAR_FIELD_HINT}",
                     group.len(),
-                    metres(limit)
+                    listed(&names),
+                    metres(limit),
+                    metres(limit / 5.0)
                 )
             }
             _ => format!(
-                "{name}: {n} receivers are closer than 5 × its largest luminous dimension ({} m): the far-field law is approximate there; consider near_field = 4",
-                metres(limit)
+                "{name}: {n} receivers are closer than {} m (5 × the size of a luminous part, {} m): the far-field law is approximate there; {NEAR_FIELD_HINT}",
+                metres(limit),
+                metres(limit / 5.0)
             ),
         });
     }
     out
+}
+
+/// What the near-field warnings advise.
+const NEAR_FIELD_HINT: &str =
+    "split the luminous opening with `near_field = k` (k² parts, each 1/k of the size) or raise k";
+
+/// Up to three names, then "…" and how many more.
+fn listed(names: &[&str]) -> String {
+    match names.len() {
+        0..=3 => names.join(", "),
+        n => format!("{}, … and {} more", names[..3].join(", "), n - 3),
+    }
 }
 
 /// The array a light belongs to by its name: `[[array]]` names luminaire (i, j)
@@ -609,7 +624,7 @@ mod tests {
             .find(|m| m.starts_with("array DL"))
             .expect("the array's warning");
         assert!(
-            array.starts_with("array DL: 6 of its 6 luminaires (DL 1,1 … DL 3,2) are closer than 5 × their largest luminous dimension (0.75 m)"),
+            array.starts_with("array DL: 6 of its 6 luminaires (DL 1,1, DL 2,1, DL 3,1, … and 3 more) have receivers closer than 0.75 m (5 × the size of a luminous part, 0.15 m;"),
             "{array}"
         );
         assert!(w.iter().any(|m| m.starts_with("lone: ")), "{w:#?}");
@@ -619,7 +634,7 @@ mod tests {
         let one = near_receivers(&scene, dl.light.as_ref()).unwrap().0;
         assert!(one > 0);
         assert!(
-            array.contains(&format!("({} receivers in all", 6 * one)),
+            array.contains(&format!("; {} receiver–luminaire pairs)", 6 * one)),
             "{array}"
         );
     }

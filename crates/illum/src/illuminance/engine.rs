@@ -261,19 +261,18 @@ impl ShadowedValues {
     }
 
     /// The largest relative standard error over the sampled receivers (0 if none; a sampled
-    /// receiver with value 0 counts its absolute error relative to the grid's mean).
+    /// receiver with value 0 counts its absolute error relative to the grid's mean, and not
+    /// at all when every value is 0: a relative error of nothing is not defined).
     pub fn max_relative_error(&self) -> f64 {
         let mean = self.values.iter().sum::<f64>() / self.values.len().max(1) as f64;
         self.values
             .iter()
             .zip(&self.errors)
             .filter(|(_, e)| **e > 0.0)
-            .map(|(v, e)| {
-                if *v > 0.0 {
-                    e / v
-                } else {
-                    e / mean.max(1e-300)
-                }
+            .map(|(v, e)| match (*v > 0.0, mean > 0.0) {
+                (true, _) => e / v,
+                (false, true) => e / mean,
+                (false, false) => 0.0,
             })
             .fold(0.0, f64::max)
     }
@@ -305,4 +304,26 @@ pub fn illuminance_at_shadowed(
     let mut s = [Shaded::default()];
     shadowed_row(lights, &[r.position], r.normal, occ, opt, &mut s);
     s[0].evaluation()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::ShadowedValues;
+
+    fn set(values: &[f64], errors: &[f64]) -> ShadowedValues {
+        ShadowedValues {
+            values: values.to_vec(),
+            errors: errors.to_vec(),
+            exact: 0,
+        }
+    }
+
+    #[test]
+    fn relative_error_of_dark_receivers() {
+        // A lit receiver: its own value; a dark one beside lit ones: the set's mean (2 lx).
+        assert_eq!(set(&[4.0, 0.0], &[0.4, 0.0]).max_relative_error(), 0.1);
+        assert_eq!(set(&[4.0, 0.0], &[0.0, 0.5]).max_relative_error(), 0.25);
+        // Only dark receivers: no relative error (it was e / 1e-300 ≈ 1e303).
+        assert_eq!(set(&[0.0], &[0.5]).max_relative_error(), 0.0);
+    }
 }

@@ -26,6 +26,8 @@ pub struct LuminaireLight {
     luminaire: Arc<Luminaire>,
     scale: f64,
     near: Vec<(DVec3, f64)>,
+    /// Parts per side of the luminous opening (`near_field`; 1: a point source).
+    parts: usize,
     /// Type C: the window [cos γ_hi, cos γ_lo] of cos γ outside which every plane is zero
     /// (see `PhotometricGrid::vertical_support_deg`); directions outside it are skipped
     /// without trigonometry. `None`: no window (types A and B).
@@ -103,6 +105,7 @@ impl LuminaireLight {
             position,
             frame,
             scale: multiplier * tilt,
+            parts: if near.is_empty() { 1 } else { k },
             near,
             cos_window,
             kernel: g
@@ -403,6 +406,6 @@ impl Light for LuminaireLight {
     }
     point_emitter_methods!();
     fn size_m(&self) -> f64 {
-        self.luminaire.shape.largest_m()
+        self.luminaire.shape.largest_m() / self.parts as f64
     }
 }

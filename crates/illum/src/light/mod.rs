@@ -130,7 +130,8 @@ pub trait Light: AsAny + Send + Sync + std::fmt::Debug {
     /// A representative position (for marking lights on plans), if it has one.
     fn position(&self) -> Option<DVec3>;
 
-    /// The largest dimension of the luminous part, m (0 for point-like lights).
+    /// The largest dimension of the luminous part each evaluation stands for, m (0 for
+    /// point-like lights; a luminaire split by `near_field = k`: its opening's / k).
     fn size_m(&self) -> f64 {
         0.0
     }

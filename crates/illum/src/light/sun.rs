@@ -10,9 +10,9 @@
 //! centre at elevation e, the fraction above is that of a disk cut by a chord at e/α radii
 //! from its centre (the disk is small enough to be flat), so the sun fades continuously from
 //! e = α to e = −α and gives nothing once e + α ≤ 0 (the whole disk below the horizon; the
-//! scene warns then). While both the horizon and the receiver's own horizon cut the disk
-//! (within 0.27° of sunrise or sunset on a surface facing nearly away from the sun) the two
-//! cut fractions are multiplied, an approximation of the overlap; otherwise it is exact.
+//! scene warns then). While the horizon cuts the disk, the part above it and above the
+//! receiver's own horizon is integrated exactly (the projected solid angle of the clipped
+//! cone, `shadow::cone_above_horizons`); the fraction above stays the flat-chord value.
 //!
 //! **The ground.** With a ground reflectance ρ_g ([`SunLight::with_ground_reflectance`]; 0 by
 //! default here, 0.2 from a scene's `ground_reflectance`) the sun also lights the ground
@@ -117,7 +117,11 @@ impl SunLight {
         if self.above <= 0.0 {
             return 0.0;
         }
-        self.disk_illuminance(n) * self.above
+        if self.above >= 1.0 || self.half_angle_rad == 0.0 {
+            return self.disk_illuminance(n);
+        }
+        // The ground's horizon cuts the disk: the part above both horizons, exactly.
+        self.luminance() * crate::shadow::cone_above_horizons(self.to_sun, self.half_angle_rad, n)
     }
 
     /// Unit vector towards the sun's centre.
@@ -226,6 +230,51 @@ impl Light for SunLight {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// ∫ max(0, n·w) over the directions w of the cone above the ground (w_z ≥ 0), by the
+    /// midpoint rule in the cone's polar angles (θ, φ), dω = sin θ dθ dφ.
+    fn numeric_cone(axis: DVec3, alpha: f64, n: DVec3) -> f64 {
+        let f = Frame::from_z_x(axis, DVec3::X);
+        let (nt, np) = (1500, 3000);
+        let mut sum = 0.0;
+        for i in 0..nt {
+            let t = (i as f64 + 0.5) / nt as f64 * alpha;
+            for j in 0..np {
+                let p = (j as f64 + 0.5) / np as f64 * 2.0 * PI;
+                let w = f.to_world(DVec3::new(t.sin() * p.cos(), t.sin() * p.sin(), t.cos()));
+                if w.z >= 0.0 {
+                    sum += n.dot(w).max(0.0) * t.sin();
+                }
+            }
+        }
+        sum * (alpha / nt as f64) * (2.0 * PI / np as f64)
+    }
+
+    /// A sun of 5° radius on the horizon: the ground's horizon and a horizontal receiver's are
+    /// the same line and cut the disk once (the product of the two cut fractions counted the
+    /// cut twice: half the value at elevation 0, −75 % at −2°); tilted receivers too.
+    #[test]
+    fn a_setting_disk_is_cut_once_by_coinciding_horizons() {
+        let alpha = 5f64.to_radians();
+        for elev_deg in [-2.0f64, 0.0, 2.0, 4.0] {
+            let e = elev_deg.to_radians();
+            let to_sun = DVec3::new(e.cos(), 0.0, e.sin());
+            let s = SunLight::new(to_sun, 5.0, 100_000.0);
+            for n in [
+                DVec3::Z,
+                DVec3::X,
+                DVec3::new(1.0, 0.0, 1.0).normalize(),
+                DVec3::new(-0.3, 0.2, 1.0).normalize(),
+            ] {
+                let want = s.luminance() * numeric_cone(to_sun, alpha, n);
+                let got = s.illuminance(DVec3::ZERO, n);
+                assert!(
+                    (got - want).abs() <= 2e-3 * want.max(1.0),
+                    "{elev_deg}° {n}: {got} vs {want}"
+                );
+            }
+        }
+    }
 
     #[test]
     fn cosine_law_and_setting_sun() {

@@ -44,6 +44,8 @@ mod sampled;
 mod sky;
 mod sun_disk;
 
+pub(crate) use sun_disk::cone_above_horizons;
+
 pub use sky::{open_face, CubeFace, SkyPiece, VisibleSky, MAX_EDGE};
 
 use crate::geometry::bvh::{Aabb, Bvh, Triangle};

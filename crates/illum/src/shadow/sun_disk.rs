@@ -19,6 +19,7 @@
 //! below rounding (the full disk gives π sin²α n·a to 1e-15, see the tests).
 
 use super::clip2d::P2;
+use glam::DVec3;
 use std::f64::consts::PI;
 
 /// Gauss–Legendre nodes and weights on [−1, 1], 10 points (Abramowitz & Stegun, table 25.4).
@@ -152,6 +153,29 @@ fn turn(e: P2, s: P2, rho: f64) -> f64 {
     } else {
         a
     }
+}
+
+/// The projected solid angle (sr) of the cone of half-angle `half_angle_rad` about the unit
+/// vector `axis`, clipped to the receiver's horizon (normal `n`) and to the ground's (z ≥ 0):
+/// the exact weight of a distant disk source on an unshadowed receiver, both horizons cutting
+/// it at once included.
+pub(crate) fn cone_above_horizons(axis: DVec3, half_angle_rad: f64, n: DVec3) -> f64 {
+    let hint = if axis.x.abs() < 0.9 {
+        DVec3::X
+    } else {
+        DVec3::Y
+    };
+    let frame = crate::geometry::Frame::from_z_x(axis, hint);
+    let (u, v) = (frame.x, frame.y);
+    let rho = half_angle_rad.tan();
+    let r = 1.01 * rho;
+    let square = vec![[-r, -r], [r, -r], [r, r], [-r, r]];
+    let c = [n.dot(axis), n.dot(u), n.dot(v)];
+    let q = super::clip2d::clip(&super::clip2d::clip(&square, c), [axis.z, u.z, v.z]);
+    if q.len() < 3 {
+        return 0.0;
+    }
+    polygon_in_disk(&q, rho, c)
 }
 
 #[cfg(test)]

@@ -376,20 +376,22 @@ mod tests {
         }
     }
 
+    /// The square [−1, 1]² at height `z`, m.
+    fn square(z: f64) -> Polygon {
+        Polygon::new(vec![
+            DVec3::new(-1.0, -1.0, z),
+            DVec3::new(1.0, -1.0, z),
+            DVec3::new(1.0, 1.0, z),
+            DVec3::new(-1.0, 1.0, z),
+        ])
+        .unwrap()
+    }
+
     /// A cone seen through a pane (its corners on the pane's edges) crosses it; a cone beside
     /// it crosses none; a cone across an edge is undecided; τ through the cone's panes is
     /// the per-ray value, bit for bit.
     #[test]
     fn cones_through_beside_and_across_panes() {
-        let square = |z: f64| {
-            Polygon::new(vec![
-                DVec3::new(-1.0, -1.0, z),
-                DVec3::new(1.0, -1.0, z),
-                DVec3::new(1.0, 1.0, z),
-                DVec3::new(-1.0, 1.0, z),
-            ])
-            .unwrap()
-        };
         let (a, b) = (square(1.0), square(2.0));
         let g = Glazing::new(0.7).unwrap();
         let p = Panes::new([(&a, g), (&b, g)]);
@@ -443,15 +445,6 @@ mod tests {
     /// Two parallel panes multiply; a ray through a pane's diagonal counts it once.
     #[test]
     fn panes_multiply_and_count_once() {
-        let square = |z: f64| {
-            Polygon::new(vec![
-                DVec3::new(-1.0, -1.0, z),
-                DVec3::new(1.0, -1.0, z),
-                DVec3::new(1.0, 1.0, z),
-                DVec3::new(-1.0, 1.0, z),
-            ])
-            .unwrap()
-        };
         let (a, b) = (square(1.0), square(2.0));
         let g = Glazing::new(0.8).unwrap();
         let p = Panes::new([(&a, g), (&b, g)]);

@@ -341,7 +341,7 @@ fn closed_room_at_rho_0_999_converges_and_a_sweep_limit_warns() {
     assert!(o.status.success());
     let e = stderr(&o);
     assert!(
-        e.contains("not converged after 1 sweeps") && e.contains(" lm ("),
+        e.contains("not converged after 1 sweep (") && e.contains(" lm ("),
         "{e}"
     );
     let j = json(&o);
@@ -349,7 +349,7 @@ fn closed_room_at_rho_0_999_converges_and_a_sweep_limit_warns() {
     assert!(j["warnings"][0].as_str().unwrap().contains("not converged"));
     let t = stdout(&illum(&["calc", &s, "--quiet"]));
     assert!(
-        t.contains("1 sweeps (NOT converged), undistributed flux"),
+        t.contains("1 sweep (NOT converged), undistributed flux"),
         "{t}"
     );
     std::fs::remove_dir_all(&d).unwrap();

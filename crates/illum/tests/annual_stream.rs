@@ -211,3 +211,17 @@ fn grid_tally_in_slabs_equals_grid_metrics_of_the_counted_rows() {
     let short = metrics::GridTally::new(kept.len() + 1, true, &occupied, &o).unwrap();
     assert!(short.finish("g", Vec::new()).is_err());
 }
+
+/// The results name the sensors left out of a grid's figures (those the L room's notch and
+/// walls exclude), and only those.
+#[test]
+fn results_name_the_excluded_sensors() {
+    let (sc, o) = l_room();
+    let p = annual::prepare(&sc, &weather(30, 600.0, 150.0), &o, &Silent).unwrap();
+    let g = &p.groups()[0];
+    let want: Vec<usize> = (0..g.sensors.len()).filter(|&s| g.excluded[s]).collect();
+    assert!(!want.is_empty() && want.len() < g.sensors.len());
+    let h = p.illuminance(0..p.sensor_count(), &Silent).unwrap();
+    let r = p.results(&sc.name, &h).unwrap();
+    assert_eq!(r.grids[0].excluded_points, want);
+}

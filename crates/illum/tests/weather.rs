@@ -331,7 +331,7 @@ fn missing_codes_become_none_and_are_counted() {
         .collect::<Vec<_>>()
         .join("\n");
     assert!(
-        text.contains("direct normal radiation: missing in 3 record(s) (first at line 100)"),
+        text.contains("direct normal radiation: missing in 3 records (first at line 100)"),
         "{text}"
     );
 }

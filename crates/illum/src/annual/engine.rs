@@ -218,16 +218,24 @@ pub fn prepare(
 fn tally_warnings(t: &super::hours::HourTally, warnings: &mut Vec<String>) {
     if t.missing > 0 {
         warnings.push(format!(
-            "{} daylit hours lack DNI, DHI or the dew point (missing values): they count as dark",
-            t.missing
+            "{} lack DNI, DHI or the dew point (missing values): they count as dark",
+            daylit_hours(t.missing)
         ));
     }
     if t.no_illuminance_fields > 0 {
-        warnings.push(format!("{} daylit hours lack the file's illuminance fields (efficacy = \"weather\"): they count as dark", t.no_illuminance_fields));
+        warnings.push(format!(
+            "{} lack the file's illuminance fields (efficacy = \"weather\"): they count as dark",
+            daylit_hours(t.no_illuminance_fields)
+        ));
     }
     if t.overcast_fallback > 0 {
-        warnings.push(format!("{} hours' Perez sky is outside the model's range: a CIE overcast sky of the same diffuse illuminance is used", t.overcast_fallback));
+        warnings.push(format!("the Perez sky of {} is outside the model's range: a CIE overcast sky of the same diffuse illuminance is used", crate::units::count(t.overcast_fallback, "hour", "hours")));
     }
+}
+
+/// "1 daylit hour", "n daylit hours".
+fn daylit_hours(n: usize) -> String {
+    crate::units::count(n, "daylit hour", "daylit hours")
 }
 
 impl AnnualPrepared {

@@ -40,6 +40,10 @@ pub struct GridResults {
     pub en17037_level: Option<En17037Level>,
     /// Hours in which the LM-83 rule closed the blinds (0 without shading).
     pub shaded_hours: usize,
+    /// The sensors (grid order) left out of the grid's figures: inside a solid or off its
+    /// room's floor ([`crate::calc::excluded_points`]); empty when none is, or when every one
+    /// is (the figures are then over all of them, with a warning).
+    pub excluded_points: Vec<usize>,
 }
 
 /// A point's results.
@@ -348,9 +352,14 @@ impl<'a> Gather<'a> {
         let shaded = closed_counts(&self.closed);
         let mut grids = Vec::new();
         let mut points = Vec::new();
+        let mut warnings = p.warnings().to_vec();
         let any_daylight = self.daylight.iter().any(|&d| d);
-        for ((g, (tally, en, sensors)), shaded_hours) in
-            p.groups().iter().zip(self.tallies).zip(shaded)
+        for (((g, (tally, en, sensors)), shaded_hours), counted) in p
+            .groups()
+            .iter()
+            .zip(self.tallies)
+            .zip(shaded)
+            .zip(&self.counted)
         {
             if g.grid.is_some() {
                 let level = if any_daylight {
@@ -358,10 +367,20 @@ impl<'a> Gather<'a> {
                 } else {
                     None
                 };
+                let excluded_points: Vec<usize> =
+                    (0..counted.len()).filter(|&k| !counted[k]).collect();
+                if !g.excluded.is_empty() && g.excluded.iter().all(|&x| x) {
+                    warnings.push(format!(
+                        "grid {}: all its {} sensors are inside solids or off the room's floor; its figures are over all of them",
+                        g.name,
+                        g.excluded.len()
+                    ));
+                }
                 grids.push(GridResults {
                     metrics: tally.finish(&g.name, sensors)?,
                     en17037_level: level,
                     shaded_hours,
+                    excluded_points,
                 });
             } else {
                 let metrics = sensors.into_iter().next().ok_or(AnnualError::NoSensors)?;
@@ -385,7 +404,7 @@ impl<'a> Gather<'a> {
             },
             grids,
             points,
-            warnings: p.warnings().to_vec(),
+            warnings,
         })
     }
 }

@@ -173,8 +173,8 @@ fn convergence_warning(
         crate::scene::Quantity::Irradiance => "W",
     };
     Some(format!(
-        "interreflection: not converged after {} sweeps ([calc] max_iterations): {} {flux_unit} ({:.2e} of the {} {flux_unit} emitted) not yet distributed, above the tolerance {tolerance:e}; the indirect light is too low by about that share divided by the absorbed fraction; raise max_iterations",
-        sol.iterations,
+        "interreflection: not converged after {} ([calc] max_iterations): {} {flux_unit} ({:.2e} of the {} {flux_unit} emitted) not yet distributed, above the tolerance {tolerance:e}; the indirect light is too low by about that share divided by the absorbed fraction; raise max_iterations",
+        crate::units::count(sol.iterations, "sweep", "sweeps"),
         format_number(sol.residual_flux),
         sol.residual_flux / sol.emitted_flux.max(1e-300),
         format_number(sol.emitted_flux),

@@ -293,6 +293,16 @@ pub fn parse_quantity(input: &str) -> Result<(f64, Dimension), UnitError> {
     Ok((si, u.dim))
 }
 
+/// `n` and the noun for that many: `one` for 1, `many` otherwise.
+///
+/// ```
+/// assert_eq!(illum::units::count(1, "sweep", "sweeps"), "1 sweep");
+/// assert_eq!(illum::units::count(3, "hour", "hours"), "3 hours");
+/// ```
+pub fn count(n: usize, one: &str, many: &str) -> String {
+    format!("{n} {}", if n == 1 { one } else { many })
+}
+
 /// Formats a number in its shortest form that reads back to the same `f64`: plain decimal
 /// for 10⁻⁴ ≤ |x| < 10¹⁶ (and 0), scientific (`1.5e-7`) otherwise.
 /// Zero is `0` (never `-0`).

@@ -318,7 +318,8 @@ impl fmt::Display for Warning {
                 first_line,
             } => write!(
                 f,
-                "{quantity}: missing in {count} record(s) (first at line {first_line}); those hours have no value"
+                "{quantity}: missing in {} (first at line {first_line}); those hours have no value",
+                crate::units::count(*count, "record", "records")
             ),
             Warning::Suspicious {
                 line,

@@ -82,11 +82,12 @@ fn csv(
     unit: &str,
     sensors: &[illum::illuminance::Receiver],
     m: &[SensorMetrics],
+    excluded: &[usize],
 ) -> String {
     let mut t = format!(
-        "# {name}: annual figures per sensor over the occupied hours\nx_m,y_m,z_m,da_percent,cda_percent,udi_below_100_percent,udi_100_300_percent,udi_300_3000_percent,udi_above_3000_percent,ase_hours,sun_hours,mean_{unit}\n"
+        "# {name}: annual figures per sensor over the occupied hours\nx_m,y_m,z_m,da_percent,cda_percent,udi_below_100_percent,udi_100_300_percent,udi_300_3000_percent,udi_above_3000_percent,ase_hours,sun_hours,mean_{unit},excluded\n"
     );
-    for (r, s) in sensors.iter().zip(m) {
+    for (k, (r, s)) in sensors.iter().zip(m).enumerate() {
         let p = r.position;
         let u = &s.udi_percent;
         let cols = [
@@ -104,6 +105,7 @@ fn csv(
         line.push(s.ase_hours.unwrap_or(0).to_string());
         line.push(s.sun_hours.unwrap_or(0).to_string());
         line.push(format_number(s.mean_lx));
+        line.push(if excluded.contains(&k) { "1" } else { "0" }.to_string());
         t.push_str(&line.join(","));
         t.push('\n');
     }
@@ -200,18 +202,24 @@ pub fn write_out(
     let per_group = results
         .grids
         .iter()
-        .map(|g| (&g.metrics.name, g.metrics.sensors.clone()))
+        .map(|g| {
+            (
+                &g.metrics.name,
+                g.metrics.sensors.clone(),
+                g.excluded_points.clone(),
+            )
+        })
         .chain(
             results
                 .points
                 .iter()
-                .map(|q| (&q.name, vec![q.metrics.clone()])),
+                .map(|q| (&q.name, vec![q.metrics.clone()], Vec::new())),
         );
-    for ((group, (name, metrics)), base) in p.groups().iter().zip(per_group).zip(&bases) {
+    for ((group, (name, metrics, excluded)), base) in p.groups().iter().zip(per_group).zip(&bases) {
         let sensors = &p.sensors()[group.sensors.clone()];
         files.push((
             format!("{base}_annual.csv"),
-            csv(name, unit, sensors, &metrics).into_bytes(),
+            csv(name, unit, sensors, &metrics, &excluded).into_bytes(),
         ));
         if let Some(g) = &group.grid {
             for (suffix, what, u, value) in MAPS {
@@ -226,8 +234,13 @@ pub fn write_out(
                 let shown = if kept.is_empty() { &values } else { &kept };
                 let mean = shown.iter().sum::<f64>() / shown.len().max(1) as f64;
                 let title = format!("{} — {what}, mean {mean:.1} {u}", g.name);
-                let o = oriented(g, values, Vec::new(), outlines(scene, g))
-                    .masked(g, group.excluded.clone());
+                // Every sensor excluded: the figures are over all of them, and so is the map.
+                let mask = if kept.is_empty() {
+                    vec![false; values.len()]
+                } else {
+                    group.excluded.clone()
+                };
+                let o = oriented(g, values, Vec::new(), outlines(scene, g)).masked(g, mask);
                 let svg = false_colour_svg(&o.field(), &title, u, &[], &o.outlines)
                     .map_err(CliError::input)?;
                 let png = encode(&svg, ImageFormat::Png).map_err(CliError::input)?;

@@ -95,6 +95,10 @@ pub fn run(a: &AnnualArgs) -> CliResult {
                     None => Ok(()),
                 })
                 .map_err(|Failed(e)| e)?;
+            // The results' own notes (after the preparation's, printed above).
+            for w in r.warnings.iter().skip(p.warnings().len()) {
+                bar.warning(w);
+            }
             Ok((p, r, matrices))
         });
     bar.finish();

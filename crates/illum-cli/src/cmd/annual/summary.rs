@@ -84,6 +84,15 @@ pub fn summary(r: &AnnualResults) -> String {
             r.unit, r.unit
         );
     }
+    for g in r.grids.iter().filter(|g| !g.excluded_points.is_empty()) {
+        let _ = writeln!(
+            t,
+            "{}: {} of {} sensors excluded (inside solids or off the room's floor; the figures are over the others)",
+            printable(&g.metrics.name),
+            g.excluded_points.len(),
+            g.metrics.sensors.len()
+        );
+    }
     for p in &r.points {
         let m = &p.metrics;
         let _ = writeln!(

@@ -230,9 +230,9 @@ const LOST_SHOWN: f64 = 0.01;
 fn interreflection(t: &mut String, ir: &Interreflection, flux: &str) {
     let _ = writeln!(
         t,
-        "interreflection: {} patches, {} sweeps{}, undistributed flux {:.3} {flux} ({:.2e} of {:.1} {flux} emitted)",
+        "interreflection: {} patches, {}{}, undistributed flux {:.3} {flux} ({:.2e} of {:.1} {flux} emitted)",
         ir.patches,
-        ir.iterations,
+        illum::units::count(ir.iterations, "sweep", "sweeps"),
         if ir.converged { "" } else { " (NOT converged)" },
         ir.residual_flux,
         ir.residual_fraction,

@@ -119,7 +119,11 @@ fn project(h: &mut String, scene_path: &Path, scene: &Scene, r: &Results) {
         esc(&r.unit),
         r.grids.len(),
         match &r.interreflection {
-            Some(ir) => format!("{} patches, {} sweeps", ir.patches, ir.iterations),
+            Some(ir) => format!(
+                "{} patches, {}",
+                ir.patches,
+                illum::units::count(ir.iterations, "sweep", "sweeps")
+            ),
             None => "none".into(),
         },
         r.compliance.len() + r.grids.iter().filter(|g| !g.verdicts.is_empty()).count(),

@@ -151,7 +151,30 @@ impl CellTable {
     /// cd: the same value, bit for bit, as the grid's `intensity_hv(c, gamma)`.
     #[inline(always)]
     pub fn intensity(&self, c_deg: f64, gamma_deg: f64) -> f64 {
-        let Some((j, tv)) = self.gamma.locate(gamma_deg) else {
+        self.lookup(c_deg, gamma_deg, |axis, v, _| axis.locate(v))
+    }
+
+    /// [`Self::intensity`] (the same bits) starting from the cells of the previous lookup
+    /// in `hint`, and leaving this lookup's cells there: along a row of receivers the
+    /// angles change smoothly, so the cell is most often the previous one and no bin or
+    /// search is needed.
+    #[inline(always)]
+    pub fn intensity_near(&self, c_deg: f64, gamma_deg: f64, hint: &mut CellHint) -> f64 {
+        self.lookup(c_deg, gamma_deg, |axis, v, is_c| {
+            axis.locate_from(v, if is_c { &mut hint.c } else { &mut hint.gamma })
+        })
+    }
+
+    /// The bilinear value in the cells `locate(axis, value, is_c)` finds on the γ axis, then
+    /// (unless rotationally symmetric) on the C axis.
+    #[inline(always)]
+    fn lookup(
+        &self,
+        c_deg: f64,
+        gamma_deg: f64,
+        mut locate: impl FnMut(&BinnedAxis, f64, bool) -> Option<(usize, f64)>,
+    ) -> f64 {
+        let Some((j, tv)) = locate(&self.gamma, gamma_deg, false) else {
             return 0.0;
         };
         // a(1 − t) + b t, as the grid interpolates.
@@ -165,33 +188,7 @@ impl CellTable {
         } else {
             c_deg.rem_euclid(360.0)
         };
-        let Some((i, th)) = axis.locate(c) else {
-            return 0.0;
-        };
-        let q = &self.quads[i * self.gamma_cells + j];
-        lerp(lerp(q[0], q[1], tv), lerp(q[2], q[3], tv), th)
-    }
-
-    /// [`Self::intensity`] (the same bits) starting from the cells of the previous lookup
-    /// in `hint`, and leaving this lookup's cells there: along a row of receivers the
-    /// angles change smoothly, so the cell is most often the previous one and no bin or
-    /// search is needed.
-    #[inline(always)]
-    pub fn intensity_near(&self, c_deg: f64, gamma_deg: f64, hint: &mut CellHint) -> f64 {
-        let Some((j, tv)) = self.gamma.locate_from(gamma_deg, &mut hint.gamma) else {
-            return 0.0;
-        };
-        let lerp = |a: f64, b: f64, t: f64| a * (1.0 - t) + b * t;
-        let Some(axis) = &self.c else {
-            let q = &self.quads[j];
-            return lerp(q[0], q[1], tv);
-        };
-        let c = if (0.0..360.0).contains(&c_deg) {
-            c_deg
-        } else {
-            c_deg.rem_euclid(360.0)
-        };
-        let Some((i, th)) = axis.locate_from(c, &mut hint.c) else {
+        let Some((i, th)) = locate(axis, c, true) else {
             return 0.0;
         };
         let q = &self.quads[i * self.gamma_cells + j];

@@ -87,7 +87,11 @@ fn csv(
     let mut t = format!(
         "# {name}: annual figures per sensor over the occupied hours\nx_m,y_m,z_m,da_percent,cda_percent,udi_below_100_percent,udi_100_300_percent,udi_300_3000_percent,udi_above_3000_percent,ase_hours,sun_hours,mean_{unit},excluded\n"
     );
-    for (k, (r, s)) in sensors.iter().zip(m).enumerate() {
+    let mut left_out = vec![false; sensors.len()];
+    for &k in excluded {
+        left_out[k] = true;
+    }
+    for ((r, s), out) in sensors.iter().zip(m).zip(&left_out) {
         let p = r.position;
         let u = &s.udi_percent;
         let cols = [
@@ -105,7 +109,7 @@ fn csv(
         line.push(s.ase_hours.unwrap_or(0).to_string());
         line.push(s.sun_hours.unwrap_or(0).to_string());
         line.push(format_number(s.mean_lx));
-        line.push(if excluded.contains(&k) { "1" } else { "0" }.to_string());
+        line.push(if *out { "1" } else { "0" }.to_string());
         t.push_str(&line.join(","));
         t.push('\n');
     }

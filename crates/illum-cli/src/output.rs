@@ -456,28 +456,45 @@ fn commit(tmp: Temporary, path: &Path) -> CliResult {
 /// the temporaries and leaves the files already in `dir` as they were. (The renames need no
 /// space; should one fail nonetheless, the error says so.) Call under [`lock_dir`].
 pub fn write_set(dir: &Path, files: &[(String, Vec<u8>)], inputs: &[&Path]) -> CliResult {
-    write_set_with(dir, files, inputs, &write_synced)
+    write_set_with(dir, files, Vec::new(), inputs, &write_synced)
+}
+
+/// [`write_set`] with files already streamed into their temporaries ([`Streamed`], in
+/// `dir`) as part of the same set: they are finished (synced, checked again as
+/// [`write_file`] would) after the other files are staged, and renamed with them only when
+/// every one is ready; on any error every temporary is removed and `dir` is left as it was.
+pub fn write_set_streamed(
+    dir: &Path,
+    files: &[(String, Vec<u8>)],
+    streamed: Vec<Streamed>,
+    inputs: &[&Path],
+) -> CliResult {
+    write_set_with(dir, files, streamed, inputs, &write_synced)
 }
 
 fn write_set_with(
     dir: &Path,
     files: &[(String, Vec<u8>)],
+    streamed: Vec<Streamed>,
     inputs: &[&Path],
     write: &Writer,
 ) -> CliResult {
     fs::create_dir_all(dir)
         .map_err(|e| CliError::input(format!("cannot create {}: {e}", dir.display())))?;
-    let mut staged = Vec::with_capacity(files.len());
+    let total = files.len() + streamed.len();
+    let mut staged = Vec::with_capacity(total);
     for (name, bytes) in files {
         let path = dir.join(name);
         // On an error, the temporaries staged so far are dropped, which removes them.
         staged.push((stage(&path, bytes, true, inputs, write)?, path));
     }
+    for s in streamed {
+        staged.push(s.finish(inputs)?);
+    }
     for (k, (tmp, path)) in staged.into_iter().enumerate() {
         commit(tmp, &path).map_err(|e| {
             CliError::input(format!(
-                "{e} ({k} of the {} files of the set in {} were already replaced)",
-                files.len(),
+                "{e} ({k} of the {total} files of the set in {} were already replaced)",
                 dir.display()
             ))
         })?;
@@ -487,7 +504,8 @@ fn write_set_with(
 
 /// A file written piece by piece, whole or not at all (the annual command's hourly
 /// matrices): into a temporary beside `path` (removed on an error, a drop or a signal),
-/// renamed over `path` by [`Streamed::commit`]; an existing file is replaced.
+/// renamed over `path` with the rest of its set by [`write_set_streamed`]; an existing file
+/// is replaced.
 pub struct Streamed {
     tmp: Temporary,
     file: BufWriter<File>,
@@ -521,19 +539,22 @@ impl Streamed {
             .map_err(|e| Streamed::fail(&self.path, e))
     }
 
-    /// Flushes and syncs the temporary and renames it over the target.
-    pub fn commit(self) -> CliResult {
+    /// Flushes and syncs the temporary, checks the target again (what [`write_file`]
+    /// refuses: a directory or a device put there meanwhile, an input), and copies a replaced
+    /// file's permissions: the temporary, ready to be renamed, and its target.
+    fn finish(self, inputs: &[&Path]) -> CliResult<(Temporary, PathBuf)> {
         let Streamed { tmp, file, path } = self;
         let f = file
             .into_inner()
             .map_err(|e| Streamed::fail(&path, e.into_error()))?;
         f.sync_all().map_err(|e| Streamed::fail(&path, e))?;
+        drop(f);
+        refuse(&path, true, inputs)?;
         if let Some(old) = fs::metadata(&path).ok().filter(|m| m.is_file()) {
             fs::set_permissions(&tmp.path, old.permissions())
                 .map_err(|e| Streamed::fail(&path, e))?;
         }
-        drop(f);
-        commit(tmp, &path)
+        Ok((tmp, path))
     }
 }
 
@@ -614,7 +635,7 @@ mod tests {
             }
             write_synced(f, bytes)
         };
-        let e = write_set_with(&d, &set("new"), &[], &full).unwrap_err();
+        let e = write_set_with(&d, &set("new"), Vec::new(), &[], &full).unwrap_err();
         assert!(
             e.to_string().contains("b.svg") && e.to_string().contains("no space"),
             "{e}"

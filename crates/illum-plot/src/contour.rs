@@ -572,14 +572,67 @@ pub fn false_colour_svg(
     markers: &[PlanMarker],
     outlines: &[Vec<(f64, f64)>],
 ) -> Result<String, PlotError> {
+    false_colour_with(f, (title, unit), markers, outlines, None)
+}
+
+/// A false-colour map's colour scale fixed from 0 to `top` instead of chosen for the values
+/// (the annual DA/UDI/ASE maps: comparable from room to room), a note saying so, and a
+/// legend entry for the masked (excluded) cells.
+#[derive(Clone, Copy, Debug)]
+pub struct FixedScale<'a> {
+    /// The top of the scale, in the values' unit (a value above it takes the top colour).
+    pub top: f64,
+    /// The note line stating the scale ("colour scale fixed at 0–100 %").
+    pub note: &'a str,
+    /// What the masked cells are, for the note line under the plan; when some cell is
+    /// masked, a white swatch labelled "excluded" is drawn under the colour bar too.
+    pub excluded: &'a str,
+}
+
+/// [`false_colour_svg`] with the colour scale fixed ([`FixedScale`]) and no light markers.
+pub fn false_colour_fixed_svg(
+    f: &Field,
+    title: &str,
+    unit: &str,
+    outlines: &[Vec<(f64, f64)>],
+    scale: &FixedScale,
+) -> Result<String, PlotError> {
+    false_colour_with(f, (title, unit), &[], outlines, Some(scale))
+}
+
+/// The ticks of a scale fixed from 0 to `top` (none above it) and its top.
+fn fixed_ticks(top: f64) -> (Vec<f64>, f64) {
+    let top = top.max(1e-300);
+    let ticks = nice_ticks(0.0, top, 6)
+        .into_iter()
+        .filter(|&t| t <= top * (1.0 + 1e-12))
+        .collect();
+    (ticks, top)
+}
+
+fn false_colour_with(
+    f: &Field,
+    (title, unit): (&str, &str),
+    markers: &[PlanMarker],
+    outlines: &[Vec<(f64, f64)>],
+    fixed: Option<&FixedScale>,
+) -> Result<String, PlotError> {
     if f.values.is_empty() {
         return Err(PlotError::Empty("no values".into()));
     }
     let width = 900.0;
-    let l = plan_layout(f, width - 90.0);
+    let mut l = plan_layout(f, width - 90.0);
+    let any_masked = (0..f.values.len()).any(|k| f.masked(k));
+    if fixed.is_some() {
+        // Room for the scale's note and the excluded cells' line.
+        l.height += 38.0;
+    }
     let mut svg = Svg::new(width, l.height);
     let hi = f.kept().fold(0.0, f64::max);
-    let (ticks, top_value) = legend_scale(hi);
+    let (ticks, top_value) = match fixed {
+        Some(s) => fixed_ticks(s.top),
+        None => legend_scale(hi),
+    };
     // Image: row 0 at the top = highest v.
     let mut rgb = Vec::with_capacity(f.n1 * f.n2 * 3);
     for j in (0..f.n2).rev() {
@@ -621,14 +674,35 @@ pub fn false_colour_svg(
     } else {
         "lights: outlines of luminous areas, ⊕ point-like"
     };
-    let lines = [
+    let mut lines = vec![
         format!("{surfaces}{lights}")
             .trim_end_matches("; ")
             .to_string(),
         crate::rooms::legend(f.rooms, f.tasks),
     ];
+    if let Some(s) = fixed {
+        lines.push(s.note.to_string());
+        if any_masked {
+            excluded_swatch(&mut svg, lx, l.top + l.plot_h + 14.0);
+            lines.push(format!("white cells: {}", s.excluded));
+        }
+    }
     notes(&mut svg, &l, by, &lines);
     Ok(svg.finish())
+}
+
+/// The legend entry of masked cells: a white swatch with a border at (`x`, `y`), px, and
+/// "excluded" beside it (the note line below the plan says what they are).
+fn excluded_swatch(svg: &mut Svg, x: f64, y: f64) {
+    svg.rect(x, y, 18.0, 14.0, "#ffffff", Some("#333"), 1.0);
+    svg.text(
+        x + 25.0,
+        y + 12.0,
+        "excluded",
+        TICK_PX,
+        Anchor::Start,
+        "#333",
+    );
 }
 
 #[cfg(test)]

@@ -136,7 +136,16 @@ fn lm83_shading_counts_only_kept_sensors() {
     };
     let want = closed_over(&kept);
     let all = closed_over(&(0..n).collect::<Vec<_>>());
-    let count = |c: &[bool]| c.iter().filter(|&&x| x).count();
+    // `shaded_hours` counts the occupied closed hours (LM-83's analysis period); the rule
+    // also closes the blinds in some unoccupied hours here (before 08:00, after 18:00).
+    let occupied: Vec<bool> = p.hours().iter().map(|x| x.occupied).collect();
+    let count = |c: &[bool]| c.iter().zip(&occupied).filter(|(&x, &o)| x && o).count();
+    let unoccupied = want
+        .iter()
+        .zip(&occupied)
+        .filter(|(&x, &o)| x && !o)
+        .count();
+    assert!(unoccupied > 0, "no closed unoccupied hour to leave out");
     assert!(
         count(&all) > count(&want),
         "{} vs {}",

@@ -38,7 +38,8 @@ pub struct GridResults {
     /// EN 17037's highest level met over its daylight hours (the half of the records with the
     /// most diffuse horizontal light), or `None`.
     pub en17037_level: Option<En17037Level>,
-    /// Hours in which the LM-83 rule closed the blinds (0 without shading).
+    /// Occupied hours in which the LM-83 rule closed the blinds (0 without shading; the
+    /// rule closes them in unoccupied hours too, which no metric counts).
     pub shaded_hours: usize,
     /// The sensors (grid order) left out of the grid's figures: inside a solid or off its
     /// room's floor ([`crate::calc::excluded_points`]); empty when none is, or when every one
@@ -178,14 +179,15 @@ impl AnnualPrepared {
     }
 
     /// `hourly` (all sensors) with the LM-83 shading rule applied per grid or point (a copy;
-    /// unchanged without shading), and the shaded hours of each group. The rule counts the
+    /// unchanged without shading), and the occupied shaded hours of each group. The rule counts the
     /// sensors a grid's figures are over (not those excluded).
     pub fn shaded(&self, hourly: &Hourly) -> Result<(Hourly, Vec<usize>), AnnualError> {
         self.check_whole(hourly)?;
         let closed = self.closed_from(hourly)?;
         let mut out = hourly.clone();
         shade(self, &closed, &mut out);
-        Ok((out, closed_counts(&closed)))
+        let occupied: Vec<bool> = self.hours().iter().map(|x| x.occupied).collect();
+        Ok((out, closed_counts(&closed, &occupied)))
     }
 
     fn check_whole(&self, hourly: &Hourly) -> Result<(), AnnualError> {
@@ -274,11 +276,12 @@ fn shade(p: &AnnualPrepared, closed: &[Option<Vec<bool>>], h: &mut Hourly) {
     }
 }
 
-fn closed_counts(closed: &[Option<Vec<bool>>]) -> Vec<usize> {
-    closed
-        .iter()
-        .map(|c| c.as_ref().map_or(0, |c| c.iter().filter(|&&x| x).count()))
-        .collect()
+/// Per group, the *occupied* hours in which the LM-83 rule closed the blinds: LM-83 sets
+/// the blinds for each hour of its analysis period (the occupied hours, 08:00–18:00 by
+/// default), the only hours its metrics count.
+fn closed_counts(closed: &[Option<Vec<bool>>], occupied: &[bool]) -> Vec<usize> {
+    let count = |c: &Vec<bool>| c.iter().zip(occupied).filter(|(&x, &o)| x && o).count();
+    closed.iter().map(|c| c.as_ref().map_or(0, count)).collect()
 }
 
 /// The results being gathered, slab by slab, per group: its tallies and per-sensor figures.
@@ -349,7 +352,7 @@ impl<'a> Gather<'a> {
 
     fn finish(self, scene_name: &str) -> Result<AnnualResults, AnnualError> {
         let p = self.p;
-        let shaded = closed_counts(&self.closed);
+        let shaded = closed_counts(&self.closed, &self.occupied);
         let mut grids = Vec::new();
         let mut points = Vec::new();
         let mut warnings = p.warnings().to_vec();

@@ -40,6 +40,7 @@ impl SurfaceKind {
                 "rotate_deg",
                 "translate",
                 "reflectance",
+                "tau",
                 "reflectance_spectrum",
             ],
             SurfaceKind::Mesh => &[
@@ -49,6 +50,7 @@ impl SurfaceKind {
                 "rotate_deg",
                 "translate",
                 "reflectance",
+                "tau",
                 "reflectance_spectrum",
             ],
             SurfaceKind::Room => &super::room::ROOM_KEYS,
@@ -158,7 +160,8 @@ pub(super) fn parse_surface(
     })
 }
 
-/// `tau` of a `[[surface]]`: glazing, which transmits and does not reflect.
+/// `tau` of a `[[surface]]`, `[[box]]` or `[[mesh]]` (every face of it a pane): glazing,
+/// which transmits and does not reflect.
 fn glazing(tb: &Table) -> Result<Option<crate::glazing::Glazing>, SceneError> {
     let Some(tau) = tb.f64_opt("tau")? else {
         return Ok(None);

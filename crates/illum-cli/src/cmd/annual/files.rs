@@ -4,13 +4,14 @@
 //! (sensors × hours, float32 .npy: total after the shading rule, and the direct sun alone)
 //! and `hours.csv` naming their columns.
 
+use super::summary::fixed;
 use crate::cmd::calc::files::{file_name, oriented, outlines};
 use crate::error::{CliError, CliResult};
 use crate::output::{self, Streamed};
 use illum::annual::{AnnualPrepared, AnnualResults, Hourly, SensorMetrics};
 use illum::scene::Scene;
 use illum::units::format_number;
-use illum_plot::contour::false_colour_svg;
+use illum_plot::contour::{false_colour_fixed_svg, FixedScale};
 use illum_plot::{encode, ImageFormat};
 use std::collections::HashSet;
 use std::path::Path;
@@ -35,6 +36,23 @@ const MAPS: [MapSpec; 3] = [
         |m| m.ase_hours.unwrap_or(0) as f64,
     ),
 ];
+
+/// The legend entry of the maps' excluded cells.
+const EXCLUDED: &str = "excluded sensors (inside solids or off the floor)";
+
+/// A map's fixed colour scale (top, and the note stating it): 0–100 % for DA and UDI, 0 to
+/// the year's `occupied` hours for the ASE hours (the most a sensor can have).
+fn map_scale(unit: &str, occupied: usize) -> (f64, String) {
+    if unit == "%" {
+        (100.0, "colour scale fixed at 0–100 %".into())
+    } else {
+        let top = occupied.max(1);
+        (
+            top as f64,
+            format!("colour scale fixed at 0–{top} h (the occupied hours of the year)"),
+        )
+    }
+}
 
 /// Each grid's and point's base file name (unique without case; not "hours" or "hourly").
 fn base_names(scene: &Scene) -> Vec<String> {
@@ -138,7 +156,7 @@ fn hours_csv(p: &AnnualPrepared) -> String {
 /// The hourly matrices of `--out` (`hourly.npy`: the total after the shading rule;
 /// `direct_sun.npy`), written a slab of sensors at a time as the run streams them
 /// ([`AnnualPrepared::stream`]): each file into its temporary, renamed in place only by
-/// [`Matrices::commit`] once every row is there.
+/// [`write_out`], with every other file of the set, once every row is there.
 pub struct Matrices {
     total: Streamed,
     direct: Streamed,
@@ -176,26 +194,26 @@ impl Matrices {
         Ok(())
     }
 
-    /// Renames both files in place (every row written).
-    pub fn commit(self) -> CliResult {
+    /// Both files, every row written, ready to be renamed with the rest of the set
+    /// ([`write_out`]).
+    fn finished(self) -> CliResult<Vec<Streamed>> {
         if self.written != self.rows {
             return Err(CliError::input(format!(
                 "internal: {} of the {} sensors' hours written",
                 self.written, self.rows
             )));
         }
-        self.total.commit()?;
-        self.direct.commit()
+        Ok(vec![self.total, self.direct])
     }
 }
 
-/// Writes every other file of `--out` into `dir` (created if missing) — results.json,
-/// hours.csv, the CSVs and maps; the matrices are [`Matrices`].
+/// Writes the set of `--out` into `dir` (created if missing) — results.json, hours.csv,
+/// the CSVs and maps, and the streamed `matrices` — as one set: every file a temporary
+/// first, all renamed only once every one is written ([`output::write_set_streamed`]).
 pub fn write_out(
     dir: &Path,
     scene: &Scene,
-    p: &AnnualPrepared,
-    results: &AnnualResults,
+    (p, results, matrices): (&AnnualPrepared, &AnnualResults, Matrices),
     json: &str,
     inputs: &[&Path],
 ) -> CliResult {
@@ -237,15 +255,23 @@ pub fn write_out(
                     .collect();
                 let shown = if kept.is_empty() { &values } else { &kept };
                 let mean = shown.iter().sum::<f64>() / shown.len().max(1) as f64;
-                let title = format!("{} — {what}, mean {mean:.1} {u}", g.name);
+                let title = format!("{} — {what}, mean {} {u}", g.name, fixed(mean, 1));
                 // Every sensor excluded: the figures are over all of them, and so is the map.
                 let mask = if kept.is_empty() {
                     vec![false; values.len()]
                 } else {
                     group.excluded.clone()
                 };
-                let o = oriented(g, values, Vec::new(), outlines(scene, g)).masked(g, mask);
-                let svg = false_colour_svg(&o.field(), &title, u, &[], &o.outlines)
+                let o = oriented(g, values, Vec::new(), outlines(scene, g))
+                    .masked(g, mask)
+                    .with_rooms(scene, g);
+                let (top, note) = map_scale(u, results.weather.occupied_hours);
+                let scale = FixedScale {
+                    top,
+                    note: &note,
+                    excluded: EXCLUDED,
+                };
+                let svg = false_colour_fixed_svg(&o.field(), &title, u, &o.outlines, &scale)
                     .map_err(CliError::input)?;
                 let png = encode(&svg, ImageFormat::Png).map_err(CliError::input)?;
                 files.push((format!("{base}_{suffix}.svg"), svg.into_bytes()));
@@ -253,5 +279,5 @@ pub fn write_out(
             }
         }
     }
-    output::write_set(dir, &files, inputs)
+    output::write_set_streamed(dir, &files, matrices.finished()?, inputs)
 }

@@ -114,8 +114,7 @@ pub fn run(a: &AnnualArgs) -> CliResult {
         None => {}
     }
     if let (Some(dir), Some(m)) = (&a.out, matrices) {
-        files::write_out(dir, &scene, &prepared, &results, &json_text, &inputs)?;
-        m.commit()?;
+        files::write_out(dir, &scene, (&prepared, &results, m), &json_text, &inputs)?;
         if !a.quiet {
             eprintln!("illum: wrote results to {}", dir.display());
         }

@@ -4,6 +4,16 @@ use illum::annual::{AnnualResults, En17037Level};
 use illum::io::printable;
 use std::fmt::Write;
 
+/// `v` with `decimals` decimals, and no minus sign on a value that prints as zero: −0.0, or
+/// −0.04 at one decimal, is "0.0" (every number of the summary and the maps' titles).
+pub(super) fn fixed(v: f64, decimals: usize) -> String {
+    let s = format!("{v:.decimals$}");
+    match s.strip_prefix('-') {
+        Some(rest) if rest.bytes().all(|b| b == b'0' || b == b'.') => rest.to_string(),
+        _ => s,
+    }
+}
+
 fn level(l: Option<En17037Level>) -> &'static str {
     match l {
         None => "not met",
@@ -19,11 +29,11 @@ pub fn summary(r: &AnnualResults) -> String {
     let w = &r.weather;
     let o = &r.options.metrics;
     let mut t = format!(
-        "{} — annual daylight, {} ({:.2}° N, {:.2}° E): {} hours, {} daylit, {} occupied\n",
+        "{} — annual daylight, {} ({}° N, {}° E): {} hours, {} daylit, {} occupied\n",
         printable(&r.scene),
         printable(&w.site),
-        w.latitude_deg,
-        w.longitude_deg,
+        fixed(w.latitude_deg, 2),
+        fixed(w.longitude_deg, 2),
         w.hours,
         w.daylit_hours,
         w.occupied_hours
@@ -31,14 +41,17 @@ pub fn summary(r: &AnnualResults) -> String {
     let d = &r.discretisation;
     let _ = writeln!(
         t,
-        "sky: {} nodes ({:.0}° grid), interreflection: {} patches × {} nodes",
-        d.sky_nodes, d.sky_step_deg, d.patches, d.indirect_nodes
+        "sky: {} nodes ({}° grid), interreflection: {} patches × {} nodes",
+        d.sky_nodes,
+        fixed(d.sky_step_deg, 0),
+        d.patches,
+        d.indirect_nodes
     );
     let (da, sda_t, ase, ase_h) = (
-        o.da_threshold_lx,
-        o.sda_time_percent,
-        o.ase_threshold_lx,
-        o.ase_hours,
+        fixed(o.da_threshold_lx, 0),
+        fixed(o.sda_time_percent, 0),
+        fixed(o.ase_threshold_lx, 0),
+        fixed(o.ase_hours, 0),
     );
     if !r.grids.is_empty() {
         let _ = writeln!(
@@ -46,8 +59,8 @@ pub fn summary(r: &AnnualResults) -> String {
             "{:<24} {:>7} {:>9} {:>9} {:>8} {:>8} {:>8} {:>8} {:>8} {:>9}",
             "grid",
             "sensors",
-            format!("sDA{da:.0}"),
-            format!("ASE{ase:.0}"),
+            format!("sDA{da}"),
+            format!("ASE{ase}"),
             "mean DA",
             "UDI<100",
             "100-300",
@@ -61,26 +74,26 @@ pub fn summary(r: &AnnualResults) -> String {
         let u = &m.udi_percent;
         let ase = m
             .ase_percent
-            .map_or("—".to_string(), |a| format!("{a:.1} %"));
+            .map_or("—".to_string(), |a| format!("{} %", fixed(a, 1)));
         let _ = writeln!(
             t,
             "{:<24} {:>7} {:>9} {:>9} {:>8} {:>8} {:>8} {:>8} {:>8} {:>9}",
             printable(&m.name),
             m.sensors.len(),
-            format!("{:.1} %", m.sda_percent),
+            format!("{} %", fixed(m.sda_percent, 1)),
             ase,
-            format!("{:.1} %", m.mean_da_percent),
-            format!("{:.1}", u.below_100),
-            format!("{:.1}", u.from_100_to_300),
-            format!("{:.1}", u.from_300_to_3000),
-            format!("{:.1}", u.above_3000),
+            format!("{} %", fixed(m.mean_da_percent, 1)),
+            fixed(u.below_100, 1),
+            fixed(u.from_100_to_300, 1),
+            fixed(u.from_300_to_3000, 1),
+            fixed(u.above_3000, 1),
             level(g.en17037_level)
         );
     }
     if !r.grids.is_empty() {
         let _ = writeln!(
             t,
-            "(sDA{da:.0}/{sda_t:.0} %: sensors with ≥ {da:.0} {} for ≥ {sda_t:.0} % of the occupied hours; ASE{ase:.0},{ase_h:.0}h: sensors with > {ase_h:.0} h of direct sun > {ase:.0} {}; UDI in % of occupied hours)",
+            "(sDA{da}/{sda_t} %: sensors with ≥ {da} {} for ≥ {sda_t} % of the occupied hours; ASE{ase},{ase_h}h: sensors with > {ase_h} h of direct sun > {ase} {}; UDI in % of occupied hours)",
             r.unit, r.unit
         );
     }
@@ -97,10 +110,10 @@ pub fn summary(r: &AnnualResults) -> String {
         let m = &p.metrics;
         let _ = writeln!(
             t,
-            "point {:<18} DA{da:.0} {:.1} %, mean {:.0} {} over the occupied hours, {} h of direct sun > {ase:.0} {}",
+            "point {:<18} DA{da} {} %, mean {} {} over the occupied hours, {} h of direct sun > {ase} {}",
             printable(&p.name),
-            m.da_percent,
-            m.mean_lx,
+            fixed(m.da_percent, 1),
+            fixed(m.mean_lx, 0),
             r.unit,
             m.ase_hours.unwrap_or(0),
             r.unit
@@ -109,10 +122,28 @@ pub fn summary(r: &AnnualResults) -> String {
     for g in r.grids.iter().filter(|g| g.shaded_hours > 0) {
         let _ = writeln!(
             t,
-            "{}: blinds closed in {} hours (LM-83 rule)",
+            "{}: blinds closed in {} occupied hours (LM-83 rule)",
             printable(&g.metrics.name),
             g.shaded_hours
         );
     }
     t
+}
+
+#[cfg(test)]
+mod tests {
+    use super::fixed;
+
+    /// A value that prints as zero has no minus sign; other values keep theirs.
+    #[test]
+    fn negative_zero_prints_as_zero() {
+        assert_eq!(format!("{:.1}", -0.0f64), "-0.0", "the case fixed");
+        assert_eq!(fixed(-0.0, 1), "0.0");
+        assert_eq!(fixed(-0.04, 1), "0.0");
+        assert_eq!(fixed(-0.4, 0), "0");
+        assert_eq!(fixed(-0.05, 1), "-0.1");
+        assert_eq!(fixed(-105.178, 2), "-105.18");
+        assert_eq!(fixed(0.0, 2), "0.00");
+        assert_eq!(fixed(47.94, 1), "47.9");
+    }
 }

@@ -76,7 +76,7 @@ pub(super) fn for_each_node(
                 continue;
             }
             let tau = match (panes, &through) {
-                (Some((g, _)), Some(k)) => g.transmittance_through(k, w),
+                (Some((g, _)), Some(k)) => g.transmittance_through_tabulated(k, w),
                 (Some((g, eps)), None) => g.transmittance(p + n * eps, w, eps, f64::INFINITY),
                 (None, _) => 1.0,
             };

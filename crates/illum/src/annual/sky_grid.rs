@@ -78,12 +78,14 @@ impl SkyGrid {
         let d = self.step_rad();
         let m = self.rings;
         let na = self.per_ring();
+        // a, b ≥ 0: the casts truncate, as floor would (same bits, without a libm call).
         let a = (alt / d).min(m as f64);
-        let ring = (a.floor() as usize).min(m - 1);
+        let ring = (a as usize).min(m - 1);
         let t = a - ring as f64;
         let b = az / d;
-        let j0 = (b.floor() as usize) % na;
-        let u = b - b.floor();
+        let bi = b as usize;
+        let j0 = bi % na;
+        let u = b - bi as f64;
         let j1 = (j0 + 1) % na;
         let lower = ring * na;
         f(lower + j0, (1.0 - t) * (1.0 - u));

@@ -33,6 +33,9 @@ use crate::geometry::bvh::{Bvh, Ray, Triangle};
 use crate::geometry::Polygon;
 use glam::DVec3;
 
+mod table;
+pub use table::TabulatedTransmittance;
+
 /// Refractive index of the pane that gives the angular curve (soda-lime glass).
 pub const GLASS_INDEX: f64 = 1.52;
 
@@ -60,11 +63,17 @@ impl Glazing {
 
     /// τ(θ) for a ray at `cos_theta` = |cos θ| to the pane's normal (clamped to [0, 1]).
     pub fn transmittance(&self, cos_theta: f64) -> f64 {
+        self.transmittance_given(cos_theta, self.internal_transmittance())
+    }
+
+    /// [`Glazing::transmittance`] with the pane's [`Glazing::internal_transmittance`]
+    /// `internal` computed once by the caller (the same bits).
+    fn transmittance_given(&self, cos_theta: f64, internal: Option<f64>) -> f64 {
         let c = cos_theta.abs().min(1.0);
         if c >= 1.0 {
             return self.tau_normal;
         }
-        match self.internal_transmittance() {
+        match internal {
             Some(t) => absorbing_slab(c, t),
             None => self.tau_normal * relative_transmittance(c),
         }
@@ -129,6 +138,8 @@ pub struct Panes {
     pane_of: Vec<usize>,
     /// Per pane: unit normal and glazing.
     panes: Vec<(DVec3, Glazing)>,
+    /// Per pane: its τ(θ) tabulated (for [`Panes::transmittance_through_tabulated`]).
+    tables: Vec<TabulatedTransmittance>,
     /// Per pane: its vertices when it is convex (for [`Panes::crossed_by_cone`]), else `None`.
     convex: Vec<Option<Vec<DVec3>>>,
 }
@@ -149,11 +160,16 @@ impl Panes {
             }
             panes.push((poly.normal(), g));
         }
+        let tables = panes
+            .iter()
+            .map(|&(_, g)| TabulatedTransmittance::new(g))
+            .collect();
         Panes {
             bvh: Bvh::new(tris.clone()),
             tris,
             pane_of,
             panes,
+            tables,
             convex,
         }
     }
@@ -190,10 +206,18 @@ impl Panes {
         let dn = d.normalize();
         crossed
             .iter()
-            .map(|&k| {
-                let (n, g) = self.panes[k];
-                g.transmittance(n.dot(dn))
-            })
+            .map(|&k| self.tables[k].exact(self.panes[k].0.dot(dn)))
+            .product()
+    }
+
+    /// [`Panes::transmittance_through`] with each pane's τ(θ) from its table
+    /// ([`TabulatedTransmittance`]: relative error below 10⁻¹³ per pane): for the many
+    /// quadrature nodes of the annual daylight coefficients.
+    pub fn transmittance_through_tabulated(&self, crossed: &[usize], d: DVec3) -> f64 {
+        let dn = d.normalize();
+        crossed
+            .iter()
+            .map(|&k| self.tables[k].transmittance(self.panes[k].0.dot(dn)))
             .product()
     }
 
@@ -223,10 +247,7 @@ impl Panes {
         }
         crossed
             .iter()
-            .map(|k| {
-                let (n, g) = self.panes[k];
-                g.transmittance(n.dot(dn))
-            })
+            .map(|k| self.tables[k].exact(self.panes[k].0.dot(dn)))
             .product()
     }
 }

@@ -189,7 +189,10 @@ fn file_name(path: &Path) -> String {
 }
 
 /// What [`write_file`] refuses at once: an input, a directory, an existing path without
-/// `force` (a symbolic link counts, even one to a missing file).
+/// `force` (a symbolic link counts, even one to a missing file). The arguments' own faults
+/// (an output naming an input, an existing file without `--force`) are usage errors (exit 2);
+/// a path the file system cannot take (a directory, a FIFO or device) is an input error
+/// (exit 1), as docs/cli.md says.
 fn refuse(path: &Path, force: bool, inputs: &[&Path]) -> CliResult {
     if inputs.iter().any(|i| same_file(path, i)) {
         return Err(CliError::usage(format!(
@@ -201,7 +204,7 @@ fn refuse(path: &Path, force: bool, inputs: &[&Path]) -> CliResult {
         return Ok(());
     };
     if fs::metadata(path).is_ok_and(|m| m.is_dir()) {
-        return Err(CliError::usage(format!(
+        return Err(CliError::input(format!(
             "cannot write {}: it is a directory",
             path.display()
         )));
@@ -209,7 +212,7 @@ fn refuse(path: &Path, force: bool, inputs: &[&Path]) -> CliResult {
     // A FIFO or a device (or a link to one: /dev/null, /dev/stdout) is never replaced: the
     // rename would put a regular file in its place (as root, in /dev).
     if let Some(m) = fs::metadata(path).ok().filter(|m| !m.is_file()) {
-        return Err(CliError::usage(format!(
+        return Err(CliError::input(format!(
             "cannot write {}: it is not a regular file ({}); write to a file, or give - for stdout where the command allows it",
             path.display(),
             illum::io::file_type_name(&m)
@@ -239,10 +242,26 @@ fn probe_writable(dir: &Path, what: &Path) -> CliResult {
             Ok(())
         }
         Err(e) => Err(CliError::input(format!(
-            "cannot write {}: {}: {e}",
+            "cannot write {}: {}",
             what.display(),
-            dir.display()
+            unwritable_dir(dir, &e)
         ))),
+    }
+}
+
+/// Why a file cannot be created in the existing directory `dir`, for a message: the system's
+/// "No such file or directory" for a directory that exists (`/proc`, `/sys` refuse new files
+/// that way) would read as if `dir` were missing.
+fn unwritable_dir(dir: &Path, e: &io::Error) -> String {
+    match e.kind() {
+        io::ErrorKind::NotFound => format!(
+            "{} does not accept new files (creating one there failed: {e})",
+            dir.display()
+        ),
+        io::ErrorKind::PermissionDenied => {
+            format!("{}: no permission to create files there", dir.display())
+        }
+        _ => format!("{}: {e}", dir.display()),
     }
 }
 

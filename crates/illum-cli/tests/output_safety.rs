@@ -168,7 +168,7 @@ fn a_fifo_at_an_output_path_is_never_replaced() {
     args.push("--force".into());
     let a: Vec<&str> = args.iter().map(String::as_str).collect();
     let o = illum(&a);
-    assert_eq!(o.status.code(), Some(2), "{}", stderr(&o));
+    assert_eq!(o.status.code(), Some(1), "{}", stderr(&o));
     assert!(
         stderr(&o).contains("not a regular file (a FIFO)"),
         "{}",

@@ -437,6 +437,19 @@ fn annual_table_is_read_and_checked() {
     }
 }
 
+/// The efficacy source has one name: results write the word the scene reads (`"perez"`,
+/// `"weather"`), not the Rust variant's (`"perez1990"`).
+#[test]
+fn efficacy_is_written_by_its_scene_name() {
+    for (key, word) in [("", "perez"), ("efficacy = \"perez\"\n", "perez")] {
+        let sc = parse(&format!("[[point]]\nposition = [0, 0, 0]\n[annual]\n{key}"));
+        let j = serde_json::to_value(sc.annual.unwrap()).unwrap();
+        assert_eq!(j["efficacy"], word, "{key}");
+    }
+    let j = serde_json::to_value(annual::EfficacySource::Weather).unwrap();
+    assert_eq!(j, "weather");
+}
+
 /// An L-shaped room's grid: its sDA, ASE, mean DA and UDI are those of the sensors on the
 /// floor only (the points in the missing corner are left out, as `calc` leaves them out of
 /// E_avg), while every sensor keeps its own figures.

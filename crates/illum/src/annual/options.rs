@@ -8,7 +8,8 @@ use super::sky_grid::SkyGrid;
 #[serde(rename_all = "snake_case")]
 pub enum EfficacySource {
     /// The luminous efficacies of Perez et al. (1990) applied to the file's DNI and DHI
-    /// (`efficacy = "perez"`, the default).
+    /// (`efficacy = "perez"`, the default; written `"perez"` in results too).
+    #[serde(rename = "perez")]
     Perez1990,
     /// The file's direct normal and diffuse horizontal illuminance fields (`efficacy =
     /// "weather"`); an hour without them is dark, with a warning.

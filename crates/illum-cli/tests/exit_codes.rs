@@ -1,0 +1,151 @@
+//! Exit codes as docs/cli.md states them, one case per command family: 1 for an input error
+//! (a file or data that cannot be used, an output path the file system cannot take), 2 for a
+//! usage error (bad arguments, an output that is one of the inputs, an existing file without
+//! `--force`).
+
+mod common;
+use common::{illum, stderr};
+use std::path::PathBuf;
+
+fn repo(p: &str) -> String {
+    PathBuf::from(env!("CARGO_MANIFEST_DIR"))
+        .join("../..")
+        .join(p)
+        .to_string_lossy()
+        .into_owned()
+}
+
+fn tmpdir(tag: &str) -> PathBuf {
+    let d = std::env::temp_dir().join(format!("illum-exit-{tag}-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&d);
+    std::fs::create_dir_all(&d).unwrap();
+    d
+}
+
+/// Runs `args` and checks the exit code and that stderr names `needle`.
+fn expect(args: &[&str], code: i32, needle: &str) {
+    let o = illum(args);
+    let e = stderr(&o);
+    assert_eq!(o.status.code(), Some(code), "{args:?}: {e}");
+    assert!(e.contains(needle), "{args:?}: expected '{needle}' in: {e}");
+}
+
+#[test]
+fn input_errors_exit_1() {
+    let d = tmpdir("input");
+    let bad = d.join("bad.toml");
+    std::fs::write(&bad, "[[point]]\nposition = [0, 0]\n").unwrap();
+    let bad = bad.to_str().unwrap();
+    expect(&["calc", bad], 1, "bad.toml:2");
+    expect(
+        &["report", bad, "-o", d.join("r.html").to_str().unwrap()],
+        1,
+        "bad.toml:2",
+    );
+    let missing = d.join("missing.ies");
+    expect(
+        &["luminaire", "info", missing.to_str().unwrap()],
+        1,
+        "missing.ies",
+    );
+    let weather = d.join("missing.epw");
+    let annual = repo("examples/annual.toml");
+    expect(
+        &["annual", &annual, "--weather", weather.to_str().unwrap()],
+        1,
+        "missing.epw",
+    );
+    let hdr = d.join("missing.hdr");
+    expect(&["glare", hdr.to_str().unwrap()], 1, "missing.hdr");
+    let _ = std::fs::remove_dir_all(&d);
+}
+
+#[test]
+fn usage_errors_exit_2() {
+    expect(&["convert", "1", "lx", "parsecs"], 2, "parsecs");
+    expect(&["convert", "1", "lx", "lm"], 2, "");
+    expect(
+        &[
+            "sun",
+            "position",
+            "--lat",
+            "91",
+            "--lon",
+            "0",
+            "--time",
+            "2024-06-21T12:00:00Z",
+        ],
+        2,
+        "--lat",
+    );
+    expect(
+        &[
+            "sky",
+            "render",
+            "--model",
+            "cie:1",
+            "--sun-elevation",
+            "100",
+        ],
+        2,
+        "--sun-elevation",
+    );
+    expect(
+        &["render", &repo("docs/lecture/point.toml")],
+        2,
+        "nothing to write",
+    );
+    expect(
+        &["spectrum", "info", "cie:D65", "--observer", "5"],
+        2,
+        "--observer",
+    );
+}
+
+/// An output path the file system cannot take is an input error (1) in every command that
+/// writes one; naming an input as the output, or an existing file without `--force`, is a
+/// usage error (2).
+#[test]
+fn output_refusals_exit_as_documented() {
+    let d = tmpdir("outputs");
+    let scene = repo("docs/lecture/point.toml");
+    let dir = d.to_str().unwrap();
+    expect(&["calc", &scene, "--json", dir], 1, "it is a directory");
+    let png_dir = d.join("sky.png");
+    std::fs::create_dir(&png_dir).unwrap();
+    let png_dir = png_dir.to_str().unwrap();
+    expect(
+        &[
+            "sky", "render", "--model", "cie:1", "-o", png_dir, "--force",
+        ],
+        1,
+        "directory",
+    );
+    expect(
+        &["calc", &scene, "--json", &scene, "--force"],
+        2,
+        "input of this command",
+    );
+    let existing = d.join("r.json");
+    std::fs::write(&existing, "x").unwrap();
+    expect(
+        &["calc", &scene, "--json", existing.to_str().unwrap()],
+        2,
+        "--force",
+    );
+    let _ = std::fs::remove_dir_all(&d);
+}
+
+/// /proc exists but takes no new files; the system's "No such file or directory" for it read
+/// as if /proc were missing. The message says the directory does not accept new files.
+#[cfg(target_os = "linux")]
+#[test]
+fn an_output_in_a_directory_that_takes_no_files_says_so() {
+    let scene = repo("docs/lecture/point.toml");
+    for args in [
+        vec!["calc", scene.as_str(), "--out", "/proc/illum-out"],
+        vec!["calc", scene.as_str(), "--json", "/proc/illum.json"],
+    ] {
+        expect(&args, 1, "/proc does not accept new files");
+    }
+}

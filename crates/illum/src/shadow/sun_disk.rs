@@ -266,4 +266,101 @@ mod tests {
         want *= hx * hy;
         assert!((got / want - 1.0).abs() < 2e-3, "{got} {want}");
     }
+
+    /// The half-plane of the gnomonic plane on the left of the line with direction
+    /// (cos φ, sin φ) at signed distance `offset` from the origin, as a counter-clockwise
+    /// rectangle reaching `l` along the line and `l` beyond it.
+    fn half_plane(phi: f64, offset: f64, l: f64) -> Vec<P2> {
+        let (d, n) = ([phi.cos(), phi.sin()], [-phi.sin(), phi.cos()]);
+        let at = |s: f64, t: f64| [s * d[0] + t * n[0], s * d[1] + t * n[1]];
+        vec![
+            at(-l, offset),
+            at(l, offset),
+            at(l, offset + l),
+            at(-l, offset + l),
+        ]
+    }
+
+    /// A straight edge through the disk's centre (an occluder's edge, a great circle through
+    /// the sun's centre) leaves exactly half of the disk's weight: the weight of a cone of
+    /// half-angle α about the normal is 2π ∫₀^α cos θ sin θ dθ = π sin²α, and the line through
+    /// the axis is a mirror of the cone and of n·w, so each side holds π sin²α / 2 — at any
+    /// angle of the line. For a receiver tilted by θ towards u the line along u is a mirror
+    /// (v → −v leaves n·w = c₀ + c₁ x unchanged): each side holds π sin²α cos θ / 2.
+    #[test]
+    fn a_half_plane_through_the_centre_leaves_half_the_disk() {
+        for deg in [0.2665f64, 5.0, 30.0, 60.0] {
+            let a = deg.to_radians();
+            let rho = a.tan();
+            let want = PI * a.sin().powi(2) / 2.0;
+            for phi in [0.0f64, 0.4, 1.3, 2.9, -2.2] {
+                let got = polygon_in_disk(&half_plane(phi, 0.0, 10.0 * rho), rho, [1.0, 0.0, 0.0]);
+                assert!(
+                    (got / want - 1.0).abs() < 1e-13,
+                    "{deg}° φ {phi}: {got} vs {want}"
+                );
+            }
+            for theta in [0.3f64, 1.0] {
+                if theta + a >= PI / 2.0 {
+                    continue;
+                }
+                let c = [theta.cos(), theta.sin(), 0.0];
+                let want = PI * a.sin().powi(2) * theta.cos() / 2.0;
+                for phi in [0.0, PI] {
+                    let got = polygon_in_disk(&half_plane(phi, 0.0, 10.0 * rho), rho, c);
+                    assert!(
+                        (got / want - 1.0).abs() < 1e-13,
+                        "{deg}° θ {theta}: {got} {want}"
+                    );
+                }
+            }
+        }
+    }
+
+    /// A chord at offset d from the centre of a small disk (ρ = tan α), receiver facing it:
+    /// the weight is ∬ (1 + r²)⁻² dA over the circular segment beyond the chord. With
+    /// (1 + u)⁻² = 1 − 2u + R, 0 ≤ R ≤ 3u² (an alternating series of falling terms for
+    /// u = r² ≤ ρ² < 1), it is A − 2 M + E with the segment's area A = ρ² β − d h (β =
+    /// acos(d/ρ), h = √(ρ² − d²)), its polar second moment M = ∬ r² dA = β ρ⁴ / 2 −
+    /// (d³ h + d h³ / 3) / 2 (in polar co-ordinates r from d / cos φ to ρ), and 0 ≤ E ≤ 3 ρ⁴ A.
+    /// So the segment's area alone is right to 2ρ² relative (4.3e-5 for the sun, α = 0.2665°:
+    /// the gnomonic plane is nearly flat over the disk) and with the moment to 3ρ⁴ (1.4e-9).
+    /// A chord beyond the centre (d < 0) leaves the disk minus the segment at −d.
+    #[test]
+    fn a_chord_leaves_the_circular_segment() {
+        let segment = |d: f64, rho: f64| {
+            let h = (rho * rho - d * d).sqrt();
+            let beta = (d / rho).acos();
+            let area = rho * rho * beta - d * h;
+            let moment = 0.5 * beta * rho.powi(4) - 0.5 * (d.powi(3) * h + d * h.powi(3) / 3.0);
+            (area, moment)
+        };
+        for deg in [0.2665f64, 2.0] {
+            let rho = deg.to_radians().tan();
+            for frac in [-0.6f64, -0.2, 0.0, 0.3, 0.75, 0.95] {
+                let d = frac * rho;
+                let (area, moment) = if d >= 0.0 {
+                    segment(d, rho)
+                } else {
+                    let (a, m) = segment(-d, rho);
+                    (PI * rho * rho - a, 0.5 * PI * rho.powi(4) - m)
+                };
+                for phi in [0.0f64, 0.7, -2.5] {
+                    // The half-plane beyond the chord, on the left of the line at offset d.
+                    let poly = half_plane(phi, d, 10.0 * rho);
+                    let got = polygon_in_disk(&poly, rho, [1.0, 0.0, 0.0]);
+                    let flat = 2.0 * rho * rho;
+                    assert!(
+                        got <= area * (1.0 + 1e-13) && got >= area * (1.0 - flat),
+                        "{deg}° d/ρ {frac} φ {phi}: {got} vs area {area} (±{flat:.1e})"
+                    );
+                    let second = area - 2.0 * moment;
+                    assert!(
+                        got >= second * (1.0 - 1e-13) && got <= second + 3.0 * rho.powi(4) * area,
+                        "{deg}° d/ρ {frac} φ {phi}: {got} vs {second}"
+                    );
+                }
+            }
+        }
+    }
 }

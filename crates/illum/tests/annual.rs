@@ -3,6 +3,8 @@
 //! error against the continuous quadrature, sun hours through a vertical slot, sub-range
 //! sensors bit for bit, and one hour against `calc`'s direct engine.
 
+mod common;
+use common::{parse, weather};
 use glam::DVec3;
 use illum::annual::{self, daylight_coefficients, AnnualOptions, SkyGrid};
 use illum::illuminance::{illuminance_at_shadowed, Receiver};
@@ -10,13 +12,8 @@ use illum::light::{Light, SkyLight, SunLight};
 use illum::progress::Silent;
 use illum::scene;
 use illum::sun_sky::sky::{Sky, SkyModel};
-use illum::weather::{HourRecord, Site, Weather};
 use std::f64::consts::PI;
 use std::path::Path;
-
-fn parse(text: &str) -> scene::Scene {
-    scene::parse(text, Path::new("test.toml"), Path::new(".")).unwrap()
-}
 
 fn v(p: [f64; 3]) -> String {
     format!("[{}, {}, {}]", p[0], p[1], p[2])
@@ -151,34 +148,6 @@ fn perez_sky_discretisation_error_is_small() {
     eprintln!("Perez skies, 6° grid: largest relative error {worst:.2e}");
     // Measured: 5.2e-3 (a clear sky, the sun at 50° from the zenith, on the vertical sensor).
     assert!(worst < 6e-3, "{worst}");
-}
-
-/// A synthetic year of `days` (every `step` days), 24 hours each, all with the given DNI and
-/// DHI (W/m²) and a dew point of 5 °C, at 40° N, 105° W, UTC−7.
-fn weather(step: u32, dni: f64, dhi: f64) -> Weather {
-    use chrono::{Datelike, NaiveDate};
-    let mut records = Vec::new();
-    let start = NaiveDate::from_ymd_opt(2026, 1, 1).unwrap();
-    for d in (0..365).step_by(step as usize) {
-        let date = start + chrono::Days::new(d);
-        for hour in 1..=24u32 {
-            let mut r = HourRecord::empty(records.len() + 1, 2026, date.month(), date.day(), hour);
-            let t0 = date.and_hms_opt(0, 0, 0).unwrap().and_utc().timestamp() as f64;
-            // Local standard time UTC−7: the hour ending at `hour` local.
-            r.start_unix_s = t0 + (hour as f64 - 1.0 + 7.0) * 3600.0;
-            r.end_unix_s = r.start_unix_s + 3600.0;
-            r.dni_w_m2 = Some(dni);
-            r.dhi_w_m2 = Some(dhi);
-            r.ghi_w_m2 = Some(dhi + dni * 0.5);
-            r.dew_point_c = Some(5.0);
-            records.push(r);
-        }
-    }
-    Weather {
-        site: Site::new(40.0, -105.0, -7.0, 1800.0),
-        records,
-        warnings: Vec::new(),
-    }
 }
 
 /// A closed 6 × 6 × 3 m room with a vertical slot in its south wall (x ∈ [−1, 1],

@@ -2,44 +2,17 @@
 //! whole hourly matrices (bit for bit, any slab size, slabs across grid boundaries), and the
 //! LM-83 shading rule over a grid's kept sensors only.
 
+mod common;
+use common::{parse, weather};
 use illum::annual::metrics::{self, HourlyMatrix};
 use illum::annual::{self, AnnualError, AnnualOptions, Hourly, Shading, SkyGrid};
 use illum::progress::Silent;
 use illum::scene;
-use illum::weather::{HourRecord, Site, Weather};
-use std::path::Path;
-
-/// A synthetic year of every `step`-th day, 24 hours each, with the given DNI and DHI
-/// (W/m²) and a dew point of 5 °C, at 40° N, 105° W, UTC−7.
-fn weather(step: u32, dni: f64, dhi: f64) -> Weather {
-    use chrono::{Datelike, NaiveDate};
-    let mut records = Vec::new();
-    let start = NaiveDate::from_ymd_opt(2026, 1, 1).unwrap();
-    for d in (0..365).step_by(step as usize) {
-        let date = start + chrono::Days::new(d);
-        for hour in 1..=24u32 {
-            let mut r = HourRecord::empty(records.len() + 1, 2026, date.month(), date.day(), hour);
-            let t0 = date.and_hms_opt(0, 0, 0).unwrap().and_utc().timestamp() as f64;
-            r.start_unix_s = t0 + (hour as f64 - 1.0 + 7.0) * 3600.0;
-            r.end_unix_s = r.start_unix_s + 3600.0;
-            r.dni_w_m2 = Some(dni);
-            r.dhi_w_m2 = Some(dhi);
-            r.ghi_w_m2 = Some(dhi + dni * 0.5);
-            r.dew_point_c = Some(5.0);
-            records.push(r);
-        }
-    }
-    Weather {
-        site: Site::new(40.0, -105.0, -7.0, 1800.0),
-        records,
-        warnings: Vec::new(),
-    }
-}
 
 /// An L-shaped room (its grid's points in the missing corner excluded: outdoors, in full
 /// sun) with a skylight, two points, LM-83 shading with a shade of τ 0.25.
 fn l_room() -> (scene::Scene, AnnualOptions) {
-    let sc = scene::parse(
+    let sc = parse(
         r#"
 [[room]]
 name = "r"
@@ -63,10 +36,7 @@ position = [0.5, 5.5, 0.85]
 [calc]
 max_patch_area = 4.0
 "#,
-        Path::new("test.toml"),
-        Path::new("."),
-    )
-    .unwrap();
+    );
     let o = AnnualOptions {
         sky: SkyGrid::new(6),
         indirect_sky: SkyGrid::new(2),

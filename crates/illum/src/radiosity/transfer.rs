@@ -19,7 +19,7 @@ const DENSE_MAX_PATCHES: usize = 2000;
 
 /// The interreflection operator of a set of reflecting surfaces: patches (an unrefined mesh
 /// at `max_patch_area`) and their form factors. Solutions for any direct light by
-/// [`Transfer::solve`]; `Send + Sync`.
+/// [`Transfer::exitance`] (many at once: [`Transfer::exitances`]); `Send + Sync`.
 pub struct Transfer {
     patches: Vec<Patch>,
     faces: FaceSet,

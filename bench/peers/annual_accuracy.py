@@ -14,6 +14,11 @@ point of 11 °C) and photometric inputs (the EPW's illuminance fields, the same 
 `efficacy = "weather"`). `--undated`: also the radiometric reference with the point sun
 placed by `gendaylit` without the year (as annual_radiance.py did before). Prints mean / rms /
 max of the relative differences (%) and the per-row means (rows by distance from the window).
+With several settings (independent samples, e.g. `high128k,high128ku`) the references are
+their mean, and each one alone is compared too; their spread per sensor (half the difference
+of two: the standard error of their mean) is the reference's noise. `--gendaylit`: also the
+reference with the sky of `gendaylit -y` (annual_skyvec.py). `--map`: the per-sensor
+differences as the grid's rows and columns, sensors beyond 2 % marked.
 """
 import argparse
 import os
@@ -54,6 +59,32 @@ def stats(a, r):
     return f"{d.mean():+.2f} / {np.sqrt((d**2).mean()):.2f} / {np.abs(d).max():.2f} | {(np.abs(d) > 2.0).sum()}"
 
 
+def noise_report(refs, settings, g):
+    """The independent references' spread per sensor (% of their mean)."""
+    for name in [k for k in refs if "alone" not in k]:
+        ms = [ref_means(refs[f"{name} ({s} alone)"])[:g] for s in settings if f"{name} ({s} alone)" in refs]
+        if len(ms) < 2:
+            continue
+        m = sum(ms) / len(ms)
+        se = 100.0 * np.std(ms, axis=0, ddof=1) / np.sqrt(len(ms)) / m
+        d = 100.0 * (ms[1] - ms[0]) / m
+        print(f"\nReference noise ({name}, {' vs '.join(settings)}): difference per sensor rms {np.sqrt((d**2).mean()):.2f} %, "
+              f"max {np.abs(d).max():.2f} %; standard error of their mean rms {np.sqrt((se**2).mean()):.2f} %, max {se.max():.2f} %")
+
+
+def print_map(pos, d, title):
+    """Per-sensor differences (%) as the grid: rows by y (window first), columns by x; * beyond 2 %."""
+    xs, ys = np.unique(np.round(pos[:, 0], 6)), np.unique(np.round(pos[:, 1], 6))
+    print(f"\n{title}, illum − reference % per sensor (* beyond 2 %), {(np.abs(d) > 2).sum()} beyond:\n")
+    print("| y \\ x (m) | " + " | ".join(f"{x:.2f}" for x in xs) + " |\n|---|" + "---|" * len(xs))
+    for y in ys:
+        cells = []
+        for x in xs:
+            k = np.flatnonzero((np.round(pos[:, 0], 6) == x) & (np.round(pos[:, 1], 6) == y))[0]
+            cells.append(f"{d[k]:+.2f}{'*' if abs(d[k]) > 2 else ''}")
+        print(f"| {y:.2f} | " + " | ".join(cells) + " |")
+
+
 def main():
     ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
     ap.add_argument("--scene", default=os.path.join(ar.ROOT, "examples", "annual.toml"))
@@ -62,6 +93,8 @@ def main():
     ap.add_argument("--cache", required=True)
     ap.add_argument("--setting", default="high", help="reference setting(s), comma-separated: their exact runs are averaged")
     ap.add_argument("--undated", action="store_true")
+    ap.add_argument("--gendaylit", action="store_true", help="also the references with gendaylit's sky (annual_skyvec.py)")
+    ap.add_argument("--map", action="store_true", help="print the per-sensor differences as the grid")
     a = ap.parse_args()
     weather = a.weather or ar.default_weather()
     tmp = tempfile.mkdtemp(prefix="illum-annual-acc-")
@@ -69,11 +102,18 @@ def main():
     g = len(pos) - len(tomllib.load(open(a.scene, "rb")).get("point", []))  # grid sensors
     il = {e: illum_means(a.illum, a.scene, weather, e, tmp)[:g] for e in ("perez", "weather")}
     refs = {}
-    for inputs in ("radiometric", "photometric"):
-        fs = [os.path.join(a.cache, f"{s}-{inputs}-{len(pos)}-exact.npz") for s in a.setting.split(",")]
+    settings = a.setting.split(",")
+    kinds = [("radiometric", "radiometric", ""), ("photometric", "photometric", "")]
+    if a.gendaylit:
+        kinds.append(("radiometric, gendaylit sky", "radiometric", "-gendaylit"))
+    for name, inputs, suffix in kinds:
+        fs = [os.path.join(a.cache, f"{s}-{inputs}-{len(pos)}-exact{suffix}.npz") for s in settings]
         if all(os.path.exists(f) for f in fs):
             zs = [np.load(f) for f in fs]
-            refs[inputs] = {"total": sum(z["total"] for z in zs) / len(zs), "sun": zs[0]["sun"], "hours": zs[0]["hours"]}
+            refs[name] = {"total": sum(z["total"] for z in zs) / len(zs), "sun": zs[0]["sun"], "hours": zs[0]["hours"]}
+            if len(zs) > 1:
+                for s, z in zip(settings, zs):
+                    refs[f"{name} ({s} alone)"] = {"total": z["total"], "hours": z["hours"]}
     if a.undated and "radiometric" in refs:
         env = ar.radiance_env()
         z = refs["radiometric"]
@@ -89,6 +129,13 @@ def main():
     for e, m in il.items():
         for k, r in means.items():
             print(f"| {e} | {k} | {stats(m, r)} |")
+    if len(settings) > 1:
+        noise_report(refs, settings, g)
+    if a.map:
+        for e, m in il.items():
+            for k, r in means.items():
+                if "alone" not in k:
+                    print_map(pos[:g], 100.0 * (m - r) / r, f"{e} vs {k}")
     ys = np.round(pos[:g, 1], 6)
     print("\nPer row (mean over the row's sensors), illum − reference %:\n")
     cols = [(e, k) for e in il for k in means]

@@ -46,6 +46,9 @@ import annual_radiance as ar  # noqa: E402
 # The high setting at twice the samples: the reference's own noise (per-sensor annual means
 # of -ad 65536 and 131072 differ by about 1 % rms in this room) shown and halved.
 ar.SETTINGS.setdefault("high128k", {"mf": 4, "ab": 7, "ad": 131072, "lw": 1e-6})
+# The same with Radiance's uncorrelated sampling seeded from the clock (`-u+`): an
+# independent second sample of the reference, for its noise per sensor and their mean.
+ar.SETTINGS.setdefault("high128ku", {"mf": 4, "ab": 7, "ad": 131072, "lw": 1e-6, "seed": True})
 
 
 def grid_sensors(scene_path):
@@ -149,23 +152,29 @@ def point_sun_matrix(scene, positions, normals, suns, tmp, env):
     return e
 
 
-def dc_matrix(setting, scene, positions, normals, black, cache, tmp, env):
+def dc_matrix(setting, scene, positions, normals, black, cache, tmp, env, cached_only=False, seed=False):
     """The cached rfluxmtx matrix (sensors × MF:n patches): the room (-ab of the setting) or,
-    `black`, the direct-only one (-ab 1, every opaque surface black)."""
+    `black`, the direct-only one (-ab 1, every opaque surface black). `cached_only`: a
+    missing matrix is an error (nothing computed). `seed`: Radiance's uncorrelated sampling
+    (`-u+`, seeded from the clock): an independent sample of the same matrix, cached under
+    its own name."""
     s = ar.SETTINGS[setting]
+    seed = seed or s.get("seed", False)
     geo = ar.radiance_geometry(scene, black=black)
     ab = 1 if black else s["ab"]
     pts = "".join(" ".join(f"{x:.9g}" for x in (*p, *n)) + "\n" for p, n in zip(positions, normals))
     key = hashlib.sha1(repr((geo, pts, s["mf"], ab, s["ad"], s["lw"])).encode()).hexdigest()[:12]
-    f = os.path.join(cache, f"dc-{setting}{'-direct' if black else ''}-{len(positions)}-{key}.mtx")
+    f = os.path.join(cache, f"dc-{setting}{'-direct' if black else ''}{'-u' if seed else ''}-{len(positions)}-{key}.mtx")
     if os.path.exists(f):
         return f
+    if cached_only:
+        raise SystemExit(f"{f}: not computed yet (annual_reference.py --exact --settings {setting})")
     d = tempfile.mkdtemp(dir=tmp)
     open(os.path.join(d, "room.rad"), "w").write(geo)
     open(os.path.join(d, "sky.rad"), "w").write(ar.SKY.format(mf=s["mf"]))
     open(os.path.join(d, "sensors.pts"), "w").write(pts)
     procs = os.cpu_count() or 1
-    t, _, cpu = ar.timed_cpu(f"rfluxmtx -n {procs} -I+ -y {len(positions)} -ab {ab} -ad {s['ad']} -lw {s['lw']} -faa < sensors.pts - sky.rad room.rad > dc.mtx", env=env, cwd=d)
+    t, _, cpu = ar.timed_cpu(f"rfluxmtx -n {procs}{' -u+' if seed else ''} -I+ -y {len(positions)} -ab {ab} -ad {s['ad']} -lw {s['lw']} -faa < sensors.pts - sky.rad room.rad > dc.mtx", env=env, cwd=d)
     print(f"rfluxmtx {setting} -ab {ab}: {len(positions)} sensors, {t:.0f} s wall, {cpu:.0f} s CPU -> {f}", flush=True)
     os.replace(os.path.join(d, "dc.mtx"), f)
     return f

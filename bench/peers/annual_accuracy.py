@@ -95,17 +95,19 @@ def main():
     ap.add_argument("--undated", action="store_true")
     ap.add_argument("--gendaylit", action="store_true", help="also the references with gendaylit's sky (annual_skyvec.py)")
     ap.add_argument("--map", action="store_true", help="print the per-sensor differences as the grid")
+    ap.add_argument("--efficacies", default="perez,weather", help="illum's efficacy sources to run")
     a = ap.parse_args()
     weather = a.weather or ar.default_weather()
     tmp = tempfile.mkdtemp(prefix="illum-annual-acc-")
     pos, _ = aref.grid_sensors(a.scene)
     g = len(pos) - len(tomllib.load(open(a.scene, "rb")).get("point", []))  # grid sensors
-    il = {e: illum_means(a.illum, a.scene, weather, e, tmp)[:g] for e in ("perez", "weather")}
+    il = {e: illum_means(a.illum, a.scene, weather, e, tmp)[:g] for e in a.efficacies.split(",")}
     refs = {}
     settings = a.setting.split(",")
     kinds = [("radiometric", "radiometric", ""), ("photometric", "photometric", "")]
     if a.gendaylit:
         kinds.append(("radiometric, gendaylit sky", "radiometric", "-gendaylit"))
+        kinds.append(("radiometric, gendaylit sky without the horizon blend", "radiometric", "-gendaylit-noblend"))
     for name, inputs, suffix in kinds:
         fs = [os.path.join(a.cache, f"{s}-{inputs}-{len(pos)}-exact{suffix}.npz") for s in settings]
         if all(os.path.exists(f) for f in fs):

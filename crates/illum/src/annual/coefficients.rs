@@ -177,3 +177,159 @@ pub fn daylight_coefficients(
     )?;
     Ok(DaylightCoefficients { sky, ground })
 }
+
+/// The nodes of the interreflected sun's grid that carry light: the sun's direction of each
+/// daylit hour is spread over the (up to four) nodes around it by the grid's basis weights,
+/// so only the nodes the sun can reach at the site's latitude need the patches' direct sun
+/// and an interreflection solution. Columns in the grid's order.
+#[derive(Clone, Debug)]
+pub(super) struct SunNodes {
+    /// The grid of the sun's basis functions.
+    pub grid: SkyGrid,
+    /// Per grid node, its column among the nodes kept (`usize::MAX`: not kept).
+    column: Vec<usize>,
+    /// The kept nodes' unit directions, in column order.
+    pub dirs: Vec<DVec3>,
+}
+
+/// Largest solar declination the band allows for, degrees (the obliquity, 23.44°, and a
+/// margin).
+const DECLINATION_MAX_DEG: f64 = 24.0;
+
+impl SunNodes {
+    /// Every node of `grid` (the sun on the same grid as the interreflected sky).
+    pub fn all(grid: SkyGrid) -> SunNodes {
+        SunNodes::keeping(grid, &vec![true; grid.len()])
+    }
+
+    /// The nodes of `grid` whose basis functions a sun at `latitude_deg` (north positive) can
+    /// weigh on: the sun's path over declinations ±24° at every hour angle, sampled at most
+    /// Δ/8 apart (Δ the grid step), each sample's nodes with their neighbours in altitude
+    /// and azimuth (so any direction within a grid step of the sampled paths — refraction,
+    /// the sampling — falls on kept nodes).
+    pub fn band(grid: SkyGrid, latitude_deg: f64) -> SunNodes {
+        let mut hit = vec![false; grid.len()];
+        let step = (grid.step_rad() / 8.0).min(0.5f64.to_radians());
+        let dmax = DECLINATION_MAX_DEG.to_radians();
+        let (sp, cp) = latitude_deg.to_radians().sin_cos();
+        let nd = (2.0 * dmax / step).ceil() as usize;
+        let nh = (std::f64::consts::TAU / step).ceil() as usize;
+        for i in 0..=nd {
+            let (sd, cd) = (-dmax + 2.0 * dmax * i as f64 / nd as f64).sin_cos();
+            for j in 0..nh {
+                let (sh, ch) = (std::f64::consts::TAU * j as f64 / nh as f64).sin_cos();
+                let w = DVec3::new(-cd * sh, sd * cp - cd * ch * sp, sp * sd + cp * cd * ch);
+                if w.z > -0.02 {
+                    grid.weights(w, |k, _| hit[k] = true);
+                }
+            }
+        }
+        SunNodes::keeping(grid, &dilated(&grid, &hit))
+    }
+
+    fn keeping(grid: SkyGrid, keep: &[bool]) -> SunNodes {
+        let mut column = vec![usize::MAX; grid.len()];
+        let mut dirs = Vec::new();
+        for (k, _) in keep.iter().enumerate().filter(|(_, &x)| x) {
+            column[k] = dirs.len();
+            dirs.push(grid.direction(k));
+        }
+        SunNodes { grid, column, dirs }
+    }
+
+    /// Number of kept nodes (columns).
+    pub fn len(&self) -> usize {
+        self.dirs.len()
+    }
+
+    /// Calls `f(column, weight)` for the kept nodes of the sun direction `w`; the weight of
+    /// a node not kept (a direction the band does not cover: never a sun of the site, see the
+    /// tests) goes to the kept node of largest weight, so that no light is lost while one is.
+    pub fn weights(&self, w: DVec3, mut f: impl FnMut(usize, f64)) {
+        let mut lost = 0.0;
+        let mut best = (usize::MAX, 0.0);
+        self.grid.weights(w, |k, wt| match self.column[k] {
+            usize::MAX => lost += wt,
+            c => {
+                if wt > best.1 || best.0 == usize::MAX {
+                    best = (c, wt);
+                }
+                f(c, wt)
+            }
+        });
+        if lost > 0.0 && best.0 != usize::MAX {
+            f(best.0, lost);
+        }
+    }
+}
+
+/// `hit` with every node's neighbours (±1 ring, ±1 azimuth step; the zenith's: the top ring).
+fn dilated(grid: &SkyGrid, hit: &[bool]) -> Vec<bool> {
+    let (m, na, zen) = (grid.rings, grid.per_ring(), grid.len() - 1);
+    let mut out = hit.to_vec();
+    for k in (0..zen).filter(|&k| hit[k]) {
+        let (r, j) = (k / na, k % na);
+        for rr in r.saturating_sub(1)..=(r + 1).min(m) {
+            if rr == m {
+                out[zen] = true;
+                continue;
+            }
+            for jj in [j + na - 1, j, j + 1] {
+                out[rr * na + jj % na] = true;
+            }
+        }
+    }
+    if hit[zen] {
+        out[(m - 1) * na..zen].iter_mut().for_each(|x| *x = true);
+    }
+    out
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::sun_sky::spa;
+
+    /// Every sun above the horizon over a year (SPA, apparent elevation, every 20 minutes)
+    /// weighs only on kept nodes, at latitudes from the tropics to the arctic circle.
+    #[test]
+    fn the_band_holds_every_sun_of_a_year() {
+        for (lat, rings) in [(39.74, 15), (-33.9, 15), (0.5, 6), (66.0, 30), (23.4, 15)] {
+            let grid = SkyGrid::new(rings);
+            let band = SunNodes::band(grid, lat);
+            let site = spa::Site::new(lat, -105.0);
+            let t0 = 1_104_537_600.0; // 2005-01-01 00:00 UTC
+            for i in 0..(365 * 72) {
+                let t = t0 + i as f64 * 1200.0;
+                let p = spa::position(t, &site, 65.0);
+                if p.elevation_deg <= 0.0 {
+                    continue;
+                }
+                let w = crate::sun_sky::sky::direction(p.apparent_zenith_deg, p.azimuth_deg);
+                grid.weights(w, |k, wt| {
+                    assert!(
+                        wt <= 0.0 || band.column[k] != usize::MAX,
+                        "latitude {lat}: node {k} not kept at t {t}"
+                    )
+                });
+            }
+        }
+    }
+
+    /// At 39.74° N the band keeps well under the whole grid (the northern sky is left out),
+    /// and `all` keeps every node in grid order.
+    #[test]
+    fn the_band_is_a_part_of_the_grid() {
+        let grid = SkyGrid::new(15);
+        let band = SunNodes::band(grid, 39.74);
+        assert!(
+            band.len() < grid.len() * 3 / 4,
+            "{} of {}",
+            band.len(),
+            grid.len()
+        );
+        let all = SunNodes::all(grid);
+        assert_eq!(all.len(), grid.len());
+        assert!((0..grid.len()).all(|k| all.column[k] == k));
+    }
+}

@@ -1,7 +1,7 @@
 //! The annual engine: [`prepare`] (hourly skies, interreflection solutions per basis
 //! function) and [`AnnualPrepared::illuminance`] (per sensor: coefficients, then every hour).
 
-use super::coefficients::{sky_and_ground, sun_nodes, Fragmented};
+use super::coefficients::{sky_and_ground, sun_nodes, Fragmented, SunNodes};
 use super::hours::{hours, Hour, Layout, LitHour};
 use super::options::AnnualOptions;
 use super::product::Block;
@@ -173,7 +173,11 @@ pub fn prepare(
         ));
     }
     progress.stage("hourly skies");
-    let layout = Layout::new(options.sky, options.indirect_sky);
+    let sun = match options.indirect_sun {
+        Some(g) => SunNodes::band(g, weather.site.latitude_deg),
+        None => SunNodes::all(options.indirect_sky),
+    };
+    let layout = Layout::new(options.sky, options.indirect_sky, sun);
     let (hours, lit, tally) = hours(weather, options, scene.quantity, &layout);
     tally_warnings(&tally, &mut warnings);
     let occ = scene.occluders();
@@ -245,7 +249,7 @@ impl AnnualPrepared {
         let occ = self.occ.as_ref();
         let l = &self.layout;
         let ki = l.indirect.len();
-        let basis = 2 * ki + 1;
+        let basis = ki + 1 + l.sun.len();
         let patches = t.patches();
         progress.add_work((patches.len() + basis) as u64);
         // Per patch: its direct coefficients for each basis function.
@@ -256,7 +260,7 @@ impl AnnualPrepared {
                 let mut row = vec![0.0; basis];
                 let g = sky_and_ground(occ, &l.indirect, x, n, self.max_pieces, &mut row[..ki])?;
                 row[ki] = g;
-                sun_nodes(occ, &l.indirect_dirs, x, n, &mut row[ki + 1..]);
+                sun_nodes(occ, &l.sun.dirs, x, n, &mut row[ki + 1..]);
                 progress.tick(1);
                 Ok(row)
             })

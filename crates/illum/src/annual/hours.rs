@@ -2,6 +2,7 @@
 //! interval by NREL's SPA, its direct normal illuminance) and the Perez (1993) all-weather sky
 //! scaled to the diffuse horizontal illuminance, with the ground's luminance.
 
+use super::coefficients::SunNodes;
 use super::options::{AnnualOptions, EfficacySource};
 use super::sky_grid::SkyGrid;
 use crate::light::SunLight;
@@ -307,7 +308,7 @@ fn multipliers(h: &LitHour, layout: &Layout, out: &mut Vec<f64>) {
         let e = sun.normal_illuminance();
         let base = layout.indirect_sun;
         layout
-            .indirect
+            .sun
             .weights(sun.to_sun(), |k, wt| out[base + k] += wt * e);
     }
 }
@@ -318,6 +319,8 @@ pub(super) struct Layout {
     pub direct: SkyGrid,
     pub indirect: SkyGrid,
     pub indirect_dirs: Vec<DVec3>,
+    /// The interreflected sun's nodes (`indirect` itself, or a finer grid's sun band).
+    pub sun: SunNodes,
     /// Offsets: indirect sky nodes, the ground, the indirect sun nodes; `width` in all.
     pub indirect_sky: usize,
     pub ground: usize,
@@ -326,16 +329,18 @@ pub(super) struct Layout {
 }
 
 impl Layout {
-    pub fn new(direct: SkyGrid, indirect: SkyGrid) -> Layout {
-        let (kd, ki) = (direct.len(), indirect.len());
+    /// `sun`: the interreflected sun's nodes ([`SunNodes::all`] of `indirect`, or a band).
+    pub fn new(direct: SkyGrid, indirect: SkyGrid, sun: SunNodes) -> Layout {
+        let (kd, ki, ks) = (direct.len(), indirect.len(), sun.len());
         Layout {
             direct,
             indirect,
             indirect_dirs: indirect.directions(),
+            sun,
             indirect_sky: kd,
             ground: kd + ki,
             indirect_sun: kd + ki + 1,
-            width: kd + 2 * ki + 1,
+            width: kd + ki + 1 + ks,
         }
     }
 }

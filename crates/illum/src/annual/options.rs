@@ -58,6 +58,11 @@ pub struct AnnualOptions {
     /// The coarser grid of the interreflected coefficients, sky and sun (default 6 rings:
     /// 15°, 145 nodes).
     pub indirect_sky: SkyGrid,
+    /// A grid of its own for the interreflected sun (`indirect_sun_rings`), of which only
+    /// the nodes the sun can reach at the site's latitude are kept (declinations ±24°);
+    /// `None` (the default): the sun on `indirect_sky` (and no key in results.json).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub indirect_sun: Option<SkyGrid>,
     /// Photometric values from Perez 1990 or from the file's illuminance fields.
     pub efficacy: EfficacySource,
 }
@@ -72,6 +77,7 @@ impl Default for AnnualOptions {
             shading: None,
             sky: SkyGrid::new(15),
             indirect_sky: SkyGrid::new(6),
+            indirect_sun: None,
             efficacy: EfficacySource::Perez1990,
         }
     }

@@ -5,7 +5,7 @@ use super::{SceneError, SceneKey};
 use crate::annual::{AnnualOptions, EfficacySource, Shading, SkyGrid};
 
 /// The keys of `[annual]`.
-pub const ANNUAL_KEYS: [SceneKey; 13] = [
+pub const ANNUAL_KEYS: [SceneKey; 14] = [
     SceneKey::new(
         "occupied_start_h",
         "h",
@@ -72,6 +72,12 @@ pub const ANNUAL_KEYS: [SceneKey; 13] = [
         "",
         "6",
         "rings of the interreflected sky and sun grid",
+    ),
+    SceneKey::new(
+        "indirect_sun_rings",
+        "",
+        "",
+        "rings of a grid of its own for the interreflected sun, only the nodes the sun can reach at the site's latitude kept (unset: the sun on the indirect_sky_rings grid)",
     ),
     SceneKey::new(
         "efficacy",
@@ -184,6 +190,9 @@ pub(super) fn parse_annual(tb: &Table) -> Result<AnnualOptions, SceneError> {
     }
     o.sky = rings(tb, "sky_rings", o.sky)?;
     o.indirect_sky = rings(tb, "indirect_sky_rings", o.indirect_sky)?;
+    if tb.has("indirect_sun_rings") {
+        o.indirect_sun = Some(rings(tb, "indirect_sun_rings", o.indirect_sky)?);
+    }
     o.efficacy = match tb.str_opt("efficacy")?.as_deref() {
         None | Some("perez") => EfficacySource::Perez1990,
         Some("weather") => EfficacySource::Weather,

@@ -53,6 +53,20 @@ pub fn clip(p: &[P2], k: [f64; 3]) -> Vec<P2> {
     out
 }
 
+/// The intersection of `p` with the convex, counter-clockwise `c`: `p` clipped by the line of
+/// each edge of `c` in turn (fewer than 3 vertices: no area in common).
+pub fn intersect(p: &[P2], c: &[P2]) -> Vec<P2> {
+    let mut out = p.to_vec();
+    let n = c.len();
+    for i in 0..n {
+        out = clip(&out, left_of(c[i], c[(i + 1) % n]));
+        if out.len() < 3 {
+            break;
+        }
+    }
+    out
+}
+
 /// The parts of `p` where f ≥ 0 and where −f ≥ 0, `fs` the values of f at its vertices: the
 /// same bits as [`clip`] by k and by −k (−f is exactly the negated value, and the crossing
 /// parameters are computed from the negated values as [`clip`] would).

@@ -34,6 +34,8 @@ pub(super) struct Source<'a> {
     v2: Vec<P2>,
     /// Twice-areas at or below this are slivers, m².
     min_area: f64,
+    /// Whether the polygon is convex (then it is one piece, not its triangles).
+    convex: bool,
 }
 
 impl<'a> Source<'a> {
@@ -45,7 +47,12 @@ impl<'a> Source<'a> {
             let d = x - o;
             [d.dot(frame.x), d.dot(frame.y)]
         };
-        let v2 = verts.iter().map(|&x| to2(x)).collect();
+        let v2: Vec<P2> = verts.iter().map(|&x| to2(x)).collect();
+        let k = v2.len();
+        let convex = (0..k).all(|i| {
+            let (a, b, c) = (v2[i], v2[(i + 1) % k], v2[(i + 2) % k]);
+            (b[0] - a[0]) * (c[1] - b[1]) - (b[1] - a[1]) * (c[0] - b[0]) > 0.0
+        });
         Source {
             poly,
             triangles,
@@ -53,6 +60,7 @@ impl<'a> Source<'a> {
             frame,
             v2,
             min_area: 1e-14 * 2.0 * poly.area(),
+            convex,
         }
     }
 
@@ -75,13 +83,22 @@ impl<'a> Source<'a> {
         ]
     }
 
-    /// The source's triangles clipped to the horizon of `p` (normal `n`), slivers dropped.
+    /// The source (a convex one whole, else its triangles) clipped to the horizon of `p`
+    /// (normal `n`), slivers dropped.
     fn horizon_pieces(&self, p: DVec3, n: DVec3) -> Vec<Vec<P2>> {
         let k = [
             (self.o - p).dot(n),
             self.frame.x.dot(n),
             self.frame.y.dot(n),
         ];
+        if self.convex {
+            let c = clip2d::clip(&self.v2, k);
+            return if clip2d::twice_area(&c) > self.min_area {
+                vec![c]
+            } else {
+                Vec::new()
+            };
+        }
         let mut pieces = Vec::with_capacity(self.triangles.len());
         for t in self.triangles {
             let tri = [self.v2[t[0]], self.v2[t[1]], self.v2[t[2]]];
@@ -372,6 +389,20 @@ fn visible(
     max_pieces: usize,
     cands: Candidates,
 ) -> Option<f64> {
+    visible_with(occ, src, p, n, max_pieces, cands, true)
+}
+
+/// [`visible`], the lit part found as the whole less the shadows where that keeps its
+/// precision (`difference`, see [`lit_by_difference`]), else cut out of the source.
+fn visible_with(
+    occ: &Occluders,
+    src: &Source,
+    p: DVec3,
+    n: DVec3,
+    max_pieces: usize,
+    cands: Candidates,
+    difference: bool,
+) -> Option<f64> {
     let m = src.poly.normal();
     let side = (p - src.o).dot(m);
     let h_plane = side.abs();
@@ -428,8 +459,84 @@ fn visible(
         };
         shadows.extend(s);
     }
+    if difference {
+        if let Some(omega) = lit_by_difference(src, &pieces, &shadows, p, n) {
+            return Some(omega);
+        }
+    }
     let pieces = cut_separated(pieces, &shadows, src.min_area, max_pieces)?;
     Some(solid_angle(src, &pieces, p, n))
+}
+
+/// The lit part of a receiver's view of the source whose cancellation is bounded: below
+/// this fraction of the whole the lit part is cut out instead ([`cut_separated`]).
+const MIN_LIT_FRACTION: f64 = 1.0 / 16.0;
+
+/// |Ω(pieces) − Ω(∪ shadows ∩ pieces)|, sr: the source's view minus the union of the shadows
+/// within it, the union as disjoint convex parts (each shadow's part in each piece, less the
+/// parts before it that overlap it: most shadows overlap none and are not cut at all).
+/// `None` when the lit part is below [`MIN_LIT_FRACTION`] of the whole, where the difference
+/// would lose relative precision (the caller cuts the lit part out then).
+fn lit_by_difference(
+    src: &Source,
+    pieces: &[Vec<P2>],
+    shadows: &[Vec<P2>],
+    p: DVec3,
+    n: DVec3,
+) -> Option<f64> {
+    let whole = signed_solid_angle(src, pieces.iter().map(|q| q.as_slice()), p, n);
+    let boxes: Vec<(P2, P2)> = pieces.iter().map(|q| clip2d::bbox(q)).collect();
+    let mut parts: Vec<(Vec<P2>, (P2, P2))> = Vec::new();
+    for s in shadows {
+        let sb = clip2d::bbox(s);
+        for (q, qb) in pieces.iter().zip(&boxes) {
+            if !clip2d::boxes_overlap(qb, &sb) {
+                continue;
+            }
+            let c = clip2d::intersect(s, q);
+            if c.len() >= 3 && clip2d::twice_area(&c) > src.min_area {
+                let b = clip2d::bbox(&c);
+                parts.push((c, b));
+            }
+        }
+    }
+    let mut hidden = 0.0;
+    let mut earlier: Vec<Vec<P2>> = Vec::new();
+    for (k, (c, b)) in parts.iter().enumerate() {
+        earlier.clear();
+        earlier.extend(
+            parts[..k]
+                .iter()
+                .filter(|(_, eb)| clip2d::boxes_overlap(eb, b))
+                .map(|(e, _)| e.clone()),
+        );
+        if earlier.is_empty() {
+            hidden += signed_solid_angle(src, std::iter::once(c.as_slice()), p, n);
+            continue;
+        }
+        let rest = cut_separated(vec![c.clone()], &earlier, src.min_area, usize::MAX)?;
+        hidden += signed_solid_angle(src, rest.iter().map(|q| q.as_slice()), p, n);
+    }
+    let lit = whole - hidden;
+    (lit * whole.signum() >= MIN_LIT_FRACTION * whole.abs()).then(|| lit.abs())
+}
+
+/// Σ Ω over `pieces` (in the source's plane) seen from `p` with normal `n`, signed (the sign
+/// of the pieces' common orientation seen from p), sr.
+fn signed_solid_angle<'p>(
+    src: &Source,
+    pieces: impl Iterator<Item = &'p [P2]>,
+    p: DVec3,
+    n: DVec3,
+) -> f64 {
+    let mut omega = 0.0;
+    let mut rel = Vec::with_capacity(8);
+    for q in pieces {
+        rel.clear();
+        rel.extend(q.iter().map(|&x| src.to3(x) - p));
+        omega += loop_projected_solid_angle(&rel, n);
+    }
+    omega
 }
 
 /// The convex quad of the triangles `a` and `b` that share an edge (see
@@ -723,4 +830,92 @@ fn disk_fraction(
         return Some(0.0);
     }
     Some((seen / whole).clamp(0.0, 1.0))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::geometry::bvh::Triangle;
+
+    /// Random quads (two triangles each) between the unit panel at 2 m and the floor.
+    fn random_quads(seed: u64, count: usize) -> Vec<Triangle> {
+        let mut s = seed.wrapping_mul(6_364_136_223_846_793_005) | 1;
+        let mut r = || {
+            s = s
+                .wrapping_mul(6_364_136_223_846_793_005)
+                .wrapping_add(1_442_695_040_888_963_407);
+            (s >> 11) as f64 / (1u64 << 53) as f64
+        };
+        let mut tris = Vec::new();
+        for _ in 0..count {
+            let c = DVec3::new(-0.5 + 2.0 * r(), -0.5 + 2.0 * r(), 0.2 + 1.6 * r());
+            let u = DVec3::new(r() - 0.5, r() - 0.5, 0.3 * (r() - 0.5)) * 0.4;
+            let v = DVec3::new(r() - 0.5, r() - 0.5, 0.3 * (r() - 0.5)) * 0.4;
+            let (a, b, cc, d) = (c - u - v, c + u - v, c + u + v, c - u + v);
+            tris.push(Triangle::new(a, b, cc));
+            tris.push(Triangle::new(a, cc, d));
+        }
+        tris
+    }
+
+    /// The visible projected solid angle by difference and by cutting, at `points`: within
+    /// 10⁻¹² relative (both 0 where one is); returns how many receivers were shadowed.
+    fn compare(occ: &Occluders, light: &PolygonLight, points: &[DVec3], n: DVec3) -> usize {
+        let src = Source::new(light.polygon(), light.triangles());
+        let mut shadowed = 0;
+        for &p in points {
+            let by = |d| visible_with(occ, &src, p, n, 20_000, Candidates::Bvh, d);
+            let (a, b) = (by(true).unwrap(), by(false).unwrap());
+            let pieces = src.horizon_pieces(p, n);
+            let free = signed_solid_angle(&src, pieces.iter().map(|q| q.as_slice()), p, n).abs();
+            shadowed += usize::from(b < free * (1.0 - 1e-9));
+            assert!(
+                (a - b).abs() <= 1e-12 * b.abs() || a == b,
+                "at {p}: by difference {a}, by cutting {b}"
+            );
+        }
+        shadowed
+    }
+
+    #[test]
+    fn difference_equals_cutting_on_random_quads() {
+        let light = PolygonLight::rectangle(
+            DVec3::new(0.0, 0.0, 2.0),
+            DVec3::new(0.0, 1.0, 0.0),
+            DVec3::new(1.0, 0.0, 0.0),
+            crate::light::AreaEmission {
+                luminance: 1.0,
+                two_sided: false,
+            },
+        )
+        .unwrap();
+        let mut shadowed = 0;
+        for seed in 0..40u64 {
+            let occ = Occluders::new(random_quads(seed, 1 + (seed as usize * 7) % 40));
+            let tilt = (seed as f64 * 0.37).sin() * 0.4;
+            let n = DVec3::new(tilt, 0.2 * tilt, 1.0).normalize();
+            let y = (seed as f64 * 0.61).cos() * 0.7 + 0.5;
+            let row: Vec<DVec3> = (0..60)
+                .map(|i| DVec3::new(-0.4 + 0.03 * i as f64, y, 0.0))
+                .collect();
+            shadowed += compare(&occ, &light, &row, n);
+        }
+        assert!(shadowed > 500, "{shadowed} shadowed receivers compared");
+    }
+
+    #[test]
+    fn difference_equals_cutting_on_shadow100() {
+        let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
+            .join("../../bench/scenes/shadow100.toml");
+        let scene = crate::scene::load(&path).unwrap();
+        let occ = scene.occluders().expect("the scene has occluders");
+        let light = scene.lights[0].light.as_polygon().expect("a polygon light");
+        let g = &scene.grids[0];
+        let mut shadowed = 0;
+        for j in (0..g.n2).step_by(13) {
+            let row: Vec<DVec3> = (0..g.n1).step_by(3).map(|i| g.point(i, j)).collect();
+            shadowed += compare(&occ, light, &row, g.normal());
+        }
+        assert!(shadowed > 800, "{shadowed} shadowed receivers compared");
+    }
 }

@@ -1,6 +1,6 @@
 //! Exact soft shadows by tiles of receivers (`Occluders::illuminance_run`) against the same
-//! computation receiver by receiver (`Occluders::illuminance`): identical on shadow100 and on
-//! random occluder scenes; a fully occluded tile gives 0 and a scene with no occluder in the
+//! computation receiver by receiver (`Occluders::illuminance`): within 10⁻¹² relative on
+//! shadow100 and on random occluder scenes; a fully occluded tile gives 0 and a scene with no occluder in the
 //! way the unshadowed closed form; the sun through a skylight exact in its patch, under the
 //! roof and in its penumbra.
 
@@ -59,7 +59,16 @@ fn shadow100_by_tiles_equals_receiver_by_receiver() {
     for j in (0..g.n2).step_by(7) {
         let row: Vec<DVec3> = (0..g.n1).map(|i| g.point(i, j)).collect();
         for (e0, a, b) in lit(&occ, light, &row, g.normal()) {
-            assert_eq!(a, b, "tile and receiver results differ");
+            // Not bit for bit: a tile's candidates and a receiver's own BVH query may differ
+            // by triangles whose shadows miss the source, which changes which quads are cast
+            // whole and the order the shadows' parts are cut in (rounding only).
+            let d = (a.value - b.value).abs();
+            assert!(
+                d <= 1e-12 * b.value.abs() || d == 0.0,
+                "tile {} vs receiver {}",
+                a.value,
+                b.value
+            );
             assert!(a.error.is_none(), "exact");
             checked += 1;
             shadowed += usize::from(a.value < 0.99 * e0);

@@ -56,15 +56,48 @@ pub fn clip(p: &[P2], k: [f64; 3]) -> Vec<P2> {
 /// The intersection of `p` with the convex, counter-clockwise `c`: `p` clipped by the line of
 /// each edge of `c` in turn (fewer than 3 vertices: no area in common).
 pub fn intersect(p: &[P2], c: &[P2]) -> Vec<P2> {
-    let mut out = p.to_vec();
+    // Two buffers on the stack, each clip from one into the other (the same arithmetic as
+    // [`clip`]); more vertices than they hold: [`clip`] itself.
+    const N: usize = 32;
     let n = c.len();
+    if p.len() + n > N {
+        let mut out = p.to_vec();
+        for i in 0..n {
+            out = clip(&out, left_of(c[i], c[(i + 1) % n]));
+            if out.len() < 3 {
+                break;
+            }
+        }
+        return out;
+    }
+    let mut a = [[0.0; 2]; N];
+    let mut b = [[0.0; 2]; N];
+    a[..p.len()].copy_from_slice(p);
+    let mut len = p.len();
     for i in 0..n {
-        out = clip(&out, left_of(c[i], c[(i + 1) % n]));
-        if out.len() < 3 {
+        let k = left_of(c[i], c[(i + 1) % n]);
+        let f = |q: &P2| k[0] + k[1] * q[0] + k[2] * q[1];
+        let mut m = 0;
+        for j in 0..len {
+            let (u, v) = (a[j], a[(j + 1) % len]);
+            let (fu, fv) = (f(&u), f(&v));
+            if fu >= 0.0 {
+                b[m] = u;
+                m += 1;
+            }
+            if (fu >= 0.0) != (fv >= 0.0) {
+                let t = fu / (fu - fv);
+                b[m] = [u[0] + (v[0] - u[0]) * t, u[1] + (v[1] - u[1]) * t];
+                m += 1;
+            }
+        }
+        std::mem::swap(&mut a, &mut b);
+        len = m;
+        if len < 3 {
             break;
         }
     }
-    out
+    a[..len].to_vec()
 }
 
 /// The parts of `p` where f ≥ 0 and where −f ≥ 0, `fs` the values of f at its vertices: the

@@ -5,11 +5,16 @@
 //! receivers. The shaft of a tile (the convex hull of its receivers' bounding box and the
 //! source's bounding rectangle, enlarged by 100 ε) is tested against the BVH once; the
 //! triangles that meet it are the candidates of every receiver in the tile, each receiver
-//! keeping those that meet its own pyramid (the same exact test as without tiles, so the
-//! same triangles in the same order: the same result, bit for bit). A tile whose shaft meets
+//! keeping those not wholly outside one plane of its own pyramid (the BVH's test; within
+//! 10⁻¹² of the receiver's own BVH query, which may keep other false candidates). A tile whose shaft meets
 //! no occluder is fully lit (no BVH query, no projection per receiver); a tile inside the
 //! umbra of one occluder triangle (every segment from the tile's box corners to the source's
 //! vertices crosses its interior) is fully occluded, 0 for every receiver.
+//!
+//! **The lit part** is the source less the union of the shadows' parts within it
+//! ([`lit_by_difference`]): each shadow clipped to the source, cut only by the earlier parts
+//! it overlaps, so a receiver behind one or two separate shadows cuts nothing. Where the lit
+//! part is under 1/16 of the source (cancellation), it is cut out of the source instead.
 
 use super::clip2d::{self, P2};
 use super::{pyramid, Occluders};
@@ -433,16 +438,21 @@ fn visible_with(
     // Unit normal from p towards the source's plane.
     let ms = if side > 0.0 { -m } else { m };
     let mut hits: Vec<(u32, Triangle)> = Vec::new();
+    // The BVH's conservative triangle test, then the exact one (clipping to the pyramid) only
+    // for triangles reaching within 1 % of the way from p to the source's plane: their
+    // shadows may project far out, where rounding could leave a false candidate a sliver in
+    // the source; the others' false candidates miss the source and have no part in it.
+    let near = |t: &Triangle| t.vertices().iter().any(|&q| (q - p).dot(ms) < 0.01 * h_plane);
+    let keep = |t: &Triangle| !near(t) || meets(&planes, t);
     match cands {
         Candidates::Bvh => occ.bvh.for_each_in(&planes, |id, t| {
-            if meets(&planes, t) {
+            if keep(t) {
                 hits.push((id as u32, *t));
             }
         }),
-        // The BVH's own triangle test first, as the query above makes it.
         Candidates::Tile(list) => hits.extend(
             list.iter()
-                .filter(|(_, t)| !outside_one(&planes, t) && meets(&planes, t))
+                .filter(|(_, t)| !outside_one(&planes, t) && keep(t))
                 .copied(),
         ),
     }
@@ -501,14 +511,14 @@ fn lit_by_difference(
         }
     }
     let mut hidden = 0.0;
-    let mut earlier: Vec<Vec<P2>> = Vec::new();
+    let mut earlier: Vec<&[P2]> = Vec::new();
     for (k, (c, b)) in parts.iter().enumerate() {
         earlier.clear();
         earlier.extend(
             parts[..k]
                 .iter()
                 .filter(|(_, eb)| clip2d::boxes_overlap(eb, b))
-                .map(|(e, _)| e.clone()),
+                .map(|(e, _)| e.as_slice()),
         );
         if earlier.is_empty() {
             hidden += signed_solid_angle(src, std::iter::once(c.as_slice()), p, n);
@@ -626,9 +636,9 @@ fn shadow(
 
 /// [`cut`] that first tests each shadow against each piece it may overlap for separation by
 /// one of the shadow's edges, leaving separated pieces whole.
-fn cut_separated(
+fn cut_separated<S: AsRef<[P2]>>(
     pieces: Vec<Vec<P2>>,
-    shadows: &[Vec<P2>],
+    shadows: &[S],
     min_area: f64,
     max_pieces: usize,
 ) -> Option<Vec<Vec<P2>>> {
@@ -647,9 +657,9 @@ pub(super) fn cut(
     cut_with(pieces, shadows, min_area, max_pieces, false)
 }
 
-fn cut_with(
+fn cut_with<S: AsRef<[P2]>>(
     pieces: Vec<Vec<P2>>,
-    shadows: &[Vec<P2>],
+    shadows: &[S],
     min_area: f64,
     max_pieces: usize,
     separate: bool,
@@ -663,6 +673,7 @@ fn cut_with(
         .collect();
     let mut cut = Vec::new();
     for s in shadows {
+        let s = s.as_ref();
         let sb = clip2d::bbox(s);
         let mut k = 0;
         let n_before = boxed.len();

@@ -442,7 +442,11 @@ fn visible_with(
     // for triangles reaching within 1 % of the way from p to the source's plane: their
     // shadows may project far out, where rounding could leave a false candidate a sliver in
     // the source; the others' false candidates miss the source and have no part in it.
-    let near = |t: &Triangle| t.vertices().iter().any(|&q| (q - p).dot(ms) < 0.01 * h_plane);
+    let near = |t: &Triangle| {
+        t.vertices()
+            .iter()
+            .any(|&q| (q - p).dot(ms) < 0.01 * h_plane)
+    };
     let keep = |t: &Triangle| !near(t) || meets(&planes, t);
     match cands {
         Candidates::Bvh => occ.bvh.for_each_in(&planes, |id, t| {

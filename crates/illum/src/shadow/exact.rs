@@ -473,7 +473,9 @@ fn visible_with(
         };
         shadows.extend(s);
     }
-    if difference {
+    // A shadow projected far out (a triangle near p) has a part in the source whose rounding
+    // is of the projection's size: cut out as before then (the lit part's own rounding).
+    if difference && !hits.iter().any(|(_, t)| near(t)) {
         if let Some(omega) = lit_by_difference(src, &pieces, &shadows, p, n) {
             return Some(omega);
         }

@@ -100,100 +100,6 @@ impl BinnedAxis {
     }
 }
 
-/// An axis whose nodes are `first + i · step` exactly (bit for bit, as stored) with one
-/// cell width: its cells are located by arithmetic alone, without a table, a search or a
-/// branch, so that a loop over receivers vectorises ([`UniformCells`]). The cell and
-/// fraction are those of [`BinnedAxis::locate`], bit for bit.
-#[derive(Clone, Copy, Debug, PartialEq)]
-pub struct UniformAxis {
-    /// The first node, degrees.
-    first: f64,
-    /// The last node, degrees.
-    last: f64,
-    /// The node spacing, degrees.
-    step: f64,
-    /// 1 / step as the grid stores it (every cell's `inv_width`), 1/degree.
-    inv_w: f64,
-    /// The guess's bins per degree: the same as the grid's (1 / step).
-    k: f64,
-    /// The index of the last cell (nodes − 2), as f64.
-    top: f64,
-}
-
-impl UniformAxis {
-    /// `Some` when every node of `axis` is `x[0] + i · (x[1] − x[0])` bit for bit and every
-    /// cell has the same stored 1 / width.
-    fn of(axis: &BinnedAxis) -> Option<UniformAxis> {
-        let x = &axis.x;
-        let step = x[1] - x[0];
-        let exact = x
-            .iter()
-            .enumerate()
-            .all(|(i, &v)| (x[0] + i as f64 * step).to_bits() == v.to_bits());
-        let inv_w = axis.inv_width[0];
-        let same = axis
-            .inv_width
-            .iter()
-            .all(|w| w.to_bits() == inv_w.to_bits());
-        (exact && same && step > 0.0).then(|| UniformAxis {
-            first: x[0],
-            last: x[x.len() - 1],
-            step,
-            inv_w,
-            k: 1.0 / step,
-            top: (x.len() - 2) as f64,
-        })
-    }
-
-    /// The cell (index as f64) and fraction of `v`, degrees, and whether `v` lies on the
-    /// axis (within 1e-12°): [`BinnedAxis::locate`]'s answer, bit for bit, branch-free. An
-    /// off-axis or NaN `v` gives `false` and an index in [0, top] (or NaN for NaN).
-    #[inline(always)]
-    pub fn cell(&self, v: f64) -> (f64, f64, bool) {
-        let on = v >= self.first - 1e-12 && v <= self.last + 1e-12;
-        // The guess (one cell off at most, from rounding), then one step either way: the
-        // one cell with x[i] ≤ v < x[i+1], the first for v below the first node.
-        let g = ((v - self.first) * self.k).floor();
-        let g = if g > self.top { self.top } else { g };
-        let g = if g < 0.0 { 0.0 } else { g };
-        let xi = self.first + g * self.step;
-        let xi1 = self.first + (g + 1.0) * self.step;
-        let down = v < xi && g > 0.0;
-        let up = !down && v >= xi1 && g < self.top;
-        let g = if down {
-            g - 1.0
-        } else if up {
-            g + 1.0
-        } else {
-            g
-        };
-        let t = (v - (self.first + g * self.step)) * self.inv_w;
-        let t = if t < 0.0 { 0.0 } else { t };
-        let t = if t > 1.0 { 1.0 } else { t };
-        let at_end = v >= self.last;
-        (
-            if at_end { self.top } else { g },
-            if at_end { 1.0 } else { t },
-            on,
-        )
-    }
-}
-
-/// A [`CellTable`] whose axes are all uniform ([`UniformAxis`]): what a vectorised kernel
-/// needs to find the cells of many directions without branches.
-#[derive(Clone, Copy, Debug)]
-pub struct UniformCells<'a> {
-    /// The C axis; `None` for a rotationally symmetric table.
-    pub c: Option<UniformAxis>,
-    /// The γ axis.
-    pub gamma: UniformAxis,
-    /// Cells along γ (the stride of the C index in [`Self::quads`]).
-    pub gamma_cells: usize,
-    /// Per cell (C index i, γ index j at `i · gamma_cells + j`): the corner intensities
-    /// [I(i, j), I(i, j+1), I(i+1, j), I(i+1, j+1)], cd.
-    pub quads: &'a [[f64; 4]],
-}
-
 /// The cells of the last lookup of [`CellTable::intensity_near`]: a starting guess for the
 /// next one.
 #[derive(Clone, Copy, Debug, Default)]
@@ -217,8 +123,6 @@ pub struct CellTable {
     quads: Vec<[f64; 4]>,
     /// Cells along γ.
     gamma_cells: usize,
-    /// The axes' uniform forms (C, γ) when every axis is uniform ([`Self::uniform`]).
-    uniform_axes: Option<(Option<UniformAxis>, UniformAxis)>,
 }
 
 impl CellTable {
@@ -235,32 +139,12 @@ impl CellTable {
                 quads.push([a[j], a[j + 1], b[j], b[j + 1]]);
             }
         }
-        let c = (!rotational).then(|| BinnedAxis::new(c_deg));
-        let gamma = BinnedAxis::new(gamma_deg);
-        let uniform_c = match &c {
-            Some(axis) => UniformAxis::of(axis).map(Some),
-            None => Some(None),
-        };
-        let uniform_axes = uniform_c.zip(UniformAxis::of(&gamma));
         CellTable {
-            c,
-            gamma,
+            c: (!rotational).then(|| BinnedAxis::new(c_deg)),
+            gamma: BinnedAxis::new(gamma_deg),
             quads,
             gamma_cells,
-            uniform_axes,
         }
-    }
-
-    /// The table's uniform form, when both axes (γ only when rotationally symmetric) have
-    /// exactly evenly spaced nodes; `None` otherwise.
-    pub fn uniform(&self) -> Option<UniformCells<'_>> {
-        let (c, gamma) = self.uniform_axes?;
-        Some(UniformCells {
-            c,
-            gamma,
-            gamma_cells: self.gamma_cells,
-            quads: &self.quads,
-        })
     }
 
     /// Intensity at type C angles C (degrees, any value: taken modulo 360) and γ (degrees),
@@ -309,59 +193,5 @@ impl CellTable {
         };
         let q = &self.quads[i * self.gamma_cells + j];
         lerp(lerp(q[0], q[1], tv), lerp(q[2], q[3], tv), th)
-    }
-}
-
-#[cfg(test)]
-mod tests {
-    use super::*;
-
-    /// The branch-free uniform locate is the binned locate, bit for bit: at the nodes, just
-    /// beside them (both sides, within and beyond the 1e-12° margin), between them, off the
-    /// axis and at NaN; for several steps and node counts.
-    #[test]
-    fn uniform_cell_is_the_binned_locate_bit_for_bit() {
-        for (first, step, n) in [
-            (0.0, 5.0, 19),
-            (0.0, 22.5, 17),
-            (0.0, 0.25, 721),
-            (-90.0, 2.5, 73),
-        ] {
-            let x: Vec<f64> = (0..n).map(|i| first + i as f64 * step).collect();
-            let axis = BinnedAxis::new(&x);
-            let u = UniformAxis::of(&axis).expect("evenly spaced nodes");
-            let mut values = vec![f64::NAN, x[0] - 1.0, x[n - 1] + 1.0];
-            for &v in &x {
-                for d in [0.0, 1e-13, -1e-13, 2e-12, -2e-12, 1e-9, -1e-9, 0.37 * step] {
-                    values.push(v + d);
-                }
-            }
-            let (mut checked, mut off) = (0, 0);
-            for v in values {
-                let (g, t, on) = u.cell(v);
-                match axis.locate(v) {
-                    Some((i, tb)) => {
-                        assert!(on, "{v} on the axis");
-                        assert_eq!((g, t.to_bits()), (i as f64, tb.to_bits()), "at {v}");
-                        checked += 1;
-                    }
-                    None => {
-                        assert!(!on, "{v} off the axis");
-                        off += 1;
-                    }
-                }
-            }
-            assert!(checked > 8 * n - 8 && off >= 3, "{checked} on, {off} off");
-        }
-    }
-
-    /// Unevenly spaced nodes have no uniform form, nor nodes 0.1° apart whose cell widths
-    /// differ in the last bits (x[i+1] − x[i] is not always the same double).
-    #[test]
-    fn uneven_axis_is_not_uniform() {
-        let axis = BinnedAxis::new(&[0.0, 5.0, 10.0, 20.0]);
-        assert!(UniformAxis::of(&axis).is_none());
-        let tenths: Vec<f64> = (0..901).map(|i| i as f64 * 0.1).collect();
-        assert!(UniformAxis::of(&BinnedAxis::new(&tenths)).is_none());
     }
 }

@@ -9,9 +9,7 @@
 //! rule), where the far-field assumption fails.
 
 use super::Light;
-use crate::distribution::{
-    CellHint, CellTable, IntensityDistribution, PhotometricType, Symmetry, UniformCells,
-};
+use crate::distribution::{CellHint, CellTable, IntensityDistribution, PhotometricType, Symmetry};
 use crate::fastmath;
 use crate::geometry::Frame;
 use crate::photometry::Luminaire;
@@ -343,7 +341,6 @@ fn far_field_row(
     let n_len = n.length();
     // The cells of the last lookup: along a row the next receiver's are most often the same.
     let mut hint = CellHint::default();
-    let uniform = cells.uniform();
     for (pb, ob) in points.chunks(BLOCK).zip(out.chunks_mut(BLOCK)) {
         let m = pb.len();
         for (i, p) in pb.iter().enumerate() {
@@ -353,10 +350,6 @@ fn far_field_row(
             soa[2][i] = p.z - light.position.z;
         }
         if light.block_unlit([&soa[0][..m], &soa[1][..m], &soa[2][..m]], n, n_len) {
-            continue;
-        }
-        if let Some(u) = &uniform {
-            uniform_block(light, u, &soa, n, ob);
             continue;
         }
         // All BLOCK lanes (a short last block leaves earlier values, computed and unused).
@@ -373,66 +366,6 @@ fn far_field_row(
                 ob[i] += w[i] * cells.intensity_near(cs[i], gs[i], &mut hint);
             }
         }
-    }
-}
-
-/// One block of [`far_field_row`] for a table with uniform axes ([`UniformCells`]): the
-/// geometry, both angles and both cells (index and fraction) in one branch-free loop over
-/// all [`BLOCK`] lanes, then the four corners of each lane's cell gathered, then the bilinear
-/// value and the sum in a third branch-free loop. The same operations in the same order as
-/// `far_illuminance` and [`CellTable::intensity`], so the same bits.
-#[inline(always)]
-fn uniform_block(
-    light: &LuminaireLight,
-    u: &UniformCells,
-    soa: &[[f64; BLOCK]; 3],
-    n: DVec3,
-    ob: &mut [f64],
-) {
-    let mut w = [0.0; BLOCK];
-    let mut cell = [0.0; BLOCK];
-    let mut tv = [0.0; BLOCK];
-    let mut th = [0.0; BLOCK];
-    let mut on = [0.0; BLOCK];
-    let stride = u.gamma_cells as f64;
-    for i in 0..BLOCK {
-        let r = DVec3::new(soa[0][i], soa[1][i], soa[2][i]);
-        let (wi, l) = light.far_weight_r(r, n);
-        let (c, gamma) = light.c_gamma_deg(l);
-        let (j, t, on_g) = u.gamma.cell(gamma);
-        // C from c_gamma_deg lies in [0, 360]; 360 is C = 0 (as `rem_euclid` makes it).
-        let c = if c >= 360.0 { c - 360.0 } else { c };
-        let (ci, h, on_c) = match &u.c {
-            Some(axis) => axis.cell(c),
-            None => (0.0, 0.0, true),
-        };
-        w[i] = wi;
-        cell[i] = ci * stride + j;
-        tv[i] = t;
-        th[i] = h;
-        on[i] = if on_g && on_c { 1.0 } else { 0.0 };
-    }
-    let mut q = [[0.0; BLOCK]; 4];
-    let last = u.quads.len() - 1;
-    for i in 0..ob.len() {
-        // NaN (a lane with w = 0) becomes cell 0.
-        let corners = u.quads[(cell[i] as usize).min(last)];
-        for k in 0..4 {
-            q[k][i] = corners[k];
-        }
-    }
-    // a(1 − t) + b t, as the grid interpolates.
-    let lerp = |a: f64, b: f64, t: f64| a * (1.0 - t) + b * t;
-    let rotational = u.c.is_none();
-    for (i, o) in ob.iter_mut().enumerate() {
-        let along = lerp(q[0][i], q[1][i], tv[i]);
-        let v = if rotational {
-            along
-        } else {
-            lerp(along, lerp(q[2][i], q[3][i], tv[i]), th[i])
-        };
-        let v = if on[i] != 0.0 { v } else { 0.0 };
-        *o = if w[i] != 0.0 { *o + w[i] * v } else { *o };
     }
 }
 

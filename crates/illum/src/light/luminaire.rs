@@ -361,6 +361,17 @@ fn far_field_row(
             cs[i] = c;
             gs[i] = gamma;
         }
+        // Most often every lit receiver of the block lies in one cell: then no lookup.
+        let first = (0..m).find(|&i| w[i] != 0.0);
+        let cell = first.and_then(|k| cells.cell_box(cs[k], gs[k]));
+        if let Some(b) = cell.filter(|b| (0..m).all(|i| w[i] == 0.0 || b.holds(cs[i], gs[i]))) {
+            for i in 0..m {
+                if w[i] != 0.0 {
+                    ob[i] += w[i] * b.intensity(cs[i], gs[i]);
+                }
+            }
+            continue;
+        }
         for i in 0..m {
             if w[i] != 0.0 {
                 ob[i] += w[i] * cells.intensity_near(cs[i], gs[i], &mut hint);

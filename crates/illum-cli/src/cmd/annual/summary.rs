@@ -14,6 +14,12 @@ pub(super) fn fixed(v: f64, decimals: usize) -> String {
     }
 }
 
+/// An angle in degrees as its size and hemisphere letter: `-105.18` → "105.18° W".
+fn signed_angle(deg: f64, positive: char, negative: char) -> String {
+    let letter = if deg < 0.0 { negative } else { positive };
+    format!("{}° {letter}", fixed(deg.abs(), 2))
+}
+
 fn level(l: Option<En17037Level>) -> &'static str {
     match l {
         None => "not met",
@@ -29,11 +35,11 @@ pub fn summary(r: &AnnualResults) -> String {
     let w = &r.weather;
     let o = &r.options.metrics;
     let mut t = format!(
-        "{} — annual daylight, {} ({}° N, {}° E): {} hours, {} daylit, {} occupied\n",
+        "{} — annual daylight, {} ({}, {}): {} hours, {} daylit, {} occupied\n",
         printable(&r.scene),
         printable(&w.site),
-        fixed(w.latitude_deg, 2),
-        fixed(w.longitude_deg, 2),
+        signed_angle(w.latitude_deg, 'N', 'S'),
+        signed_angle(w.longitude_deg, 'E', 'W'),
         w.hours,
         w.daylit_hours,
         w.occupied_hours
@@ -132,7 +138,16 @@ pub fn summary(r: &AnnualResults) -> String {
 
 #[cfg(test)]
 mod tests {
-    use super::fixed;
+    use super::{fixed, signed_angle};
+
+    /// West longitudes and south latitudes print as positive sizes with their letter.
+    #[test]
+    fn angles_print_with_their_hemisphere() {
+        assert_eq!(signed_angle(-105.178, 'E', 'W'), "105.18° W");
+        assert_eq!(signed_angle(39.742, 'N', 'S'), "39.74° N");
+        assert_eq!(signed_angle(-33.95, 'N', 'S'), "33.95° S");
+        assert_eq!(signed_angle(0.0, 'E', 'W'), "0.00° E");
+    }
 
     /// A value that prints as zero has no minus sign; other values keep theirs.
     #[test]

@@ -486,3 +486,38 @@ max_patch_area = 4.0
     let all_mean = g.sensors.iter().map(|s| s.da_percent).sum::<f64>() / n as f64;
     assert!((all_mean - g.mean_da_percent).abs() > 1e-6, "{all_mean}");
 }
+
+/// A `.wea` file has neither a dew point nor GHI: its daylit hours are lit (precipitable
+/// water 2 cm, as Radiance's generators take, with a warning), not dark. The same year with
+/// the dew point whose precipitable water is 2 cm (exp(0.07 T_d − 0.075) = 2) and GHI =
+/// DHI + DNI cos Z gives the same light.
+#[test]
+fn a_wea_year_without_dew_points_is_lit() {
+    let sc = parse("[[point]]\nposition = [0, 0, 0]\n");
+    let opt = AnnualOptions::default();
+    let mut bare = weather(7, 600.0, 150.0);
+    let mut dated = bare.clone();
+    for r in &mut bare.records {
+        (r.dew_point_c, r.ghi_w_m2) = (None, None);
+    }
+    let td = (2f64.ln() + 0.075) / 0.07;
+    for r in &mut dated.records {
+        (r.dew_point_c, r.ghi_w_m2) = (Some(td), None);
+    }
+    let run = |w: &illum::weather::Weather| {
+        let p = annual::prepare(&sc, w, &opt, &Silent).unwrap();
+        let e = p.illuminance(0..1, &Silent).unwrap().total;
+        (e, p.warnings().to_vec())
+    };
+    let ((e_bare, warn), (e_dated, _)) = (run(&bare), run(&dated));
+    let lit = e_bare.iter().filter(|&&v| v > 0.0).count();
+    assert!(lit > 300, "{lit} lit hours of {}", e_bare.len());
+    for (a, b) in e_bare.iter().zip(&e_dated) {
+        assert!((a - b).abs() <= 1e-5 * b.abs().max(1.0), "{a} vs {b}");
+    }
+    assert!(
+        warn.iter()
+            .any(|w| w.contains("no dew point") && w.contains("2 cm")),
+        "{warn:?}"
+    );
+}

@@ -156,12 +156,15 @@ fn the_suns_penumbra_has_the_disks_width() {
         let (f, se) = lit(t * rr);
         // Lit: the directions whose ray lands beyond the edge, offset o ≥ −t (in disk radii),
         // i.e. by symmetry the fraction with o < t.
-        // The chord fraction treats the disk as flat with a uniform weight; the exact
-        // (unsampled) penumbra weights each direction by n·w dω, which varies across the disk
-        // by 1/(1 + x² + y²)² in the gnomonic plane: within 2 tan²α ≈ 4.3·10⁻⁵ of it.
+        // The penumbra is exact (shadow::sun_disk), so no standard error. The chord fraction
+        // treats the disk as flat with a uniform weight; the exact value weights each
+        // direction by n·w dω, which for this receiver (its normal along the sun's direction)
+        // is 1/(1 + x² + y²)² in the gnomonic plane, within 2 tan²α ≈ 4.3·10⁻⁵ of uniform
+        // across the disk (a tilted receiver adds a first-order term; not this test's case).
+        assert_eq!(se, 0.0, "t {t}: the sun's penumbra is sampled (± {se})");
         let want = frac(t);
         assert!(
-            (f - want).abs() <= 4.0 * se + 2.0 * alpha.tan().powi(2),
+            (f - want).abs() <= 2.0 * alpha.tan().powi(2),
             "t {t}: lit {f} ± {se}, disk geometry {want}"
         );
     }

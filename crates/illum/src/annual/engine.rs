@@ -222,8 +222,15 @@ pub fn prepare(
 fn tally_warnings(t: &super::hours::HourTally, warnings: &mut Vec<String>) {
     if t.missing > 0 {
         warnings.push(format!(
-            "{} lack DNI, DHI or the dew point (missing values): they count as dark",
+            "{} lack DNI or DHI (missing values): they count as dark",
             daylit_hours(t.missing)
+        ));
+    }
+    if t.no_dew_point > 0 {
+        warnings.push(format!(
+            "{} have no dew point (a .wea file has none): Perez's luminous efficacy takes a precipitable water of {} cm, as Radiance's gendaylit and gendaymtx do",
+            daylit_hours(t.no_dew_point),
+            crate::weather::efficacy::DEFAULT_PRECIPITABLE_WATER_CM
         ));
     }
     if t.no_illuminance_fields > 0 {

@@ -63,6 +63,8 @@ pub(super) struct LitHour {
 #[derive(Clone, Copy, Debug, Default)]
 pub(super) struct HourTally {
     pub missing: usize,
+    /// Daylit hours without a dew point, given the default precipitable water.
+    pub no_dew_point: usize,
     pub no_illuminance_fields: usize,
     pub overcast_fallback: usize,
 }
@@ -111,6 +113,7 @@ pub(super) fn hours(
     let mut lit = Vec::new();
     for (hour, l, t) in per {
         tally.missing += t.missing;
+        tally.no_dew_point += t.no_dew_point;
         tally.no_illuminance_fields += t.no_illuminance_fields;
         tally.overcast_fallback += t.overcast_fallback;
         all.push(hour);
@@ -183,6 +186,9 @@ fn record_values(
         (Quantity::Illuminance, EfficacySource::Perez1990) => {
             if dhi <= 0.0 {
                 return Some((0.0, 0.0));
+            }
+            if r.dew_point_c.is_none() {
+                tally.no_dew_point += 1;
             }
             match efficacy::record_illuminance(r, zenith_deg) {
                 Some(e) => Some((e.direct_normal_lx, e.diffuse_lx)),

@@ -206,18 +206,31 @@ pub fn illuminance(ghi_w_m2: f64, dni_w_m2: f64, dhi_w_m2: f64, c: &SkyCondition
     }
 }
 
+/// Precipitable water, cm, for a record without a dew point (a `.wea` file never has one, an
+/// EPW may mark it missing): 2 cm, the value Radiance's `gendaylit` and `gendaymtx` use for
+/// every hour.
+pub const DEFAULT_PRECIPITABLE_WATER_CM: f64 = 2.0;
+
 /// The model's illuminances for a weather record with the sun at `zenith_deg` (e.g. at
-/// [`HourRecord::mid_unix_s`]): W from the record's dew point, I₀ from its extraterrestrial
-/// direct normal irradiance, or [`extraterrestrial_normal_irradiance_w_m2`] of its date where
-/// the file has none. `None` when GHI, DNI, DHI or the dew point is missing, or when there is
-/// no sky ([`SkyCondition::from_irradiance`]).
+/// [`HourRecord::mid_unix_s`]): W from the record's dew point
+/// ([`DEFAULT_PRECIPITABLE_WATER_CM`] without one), I₀ from its extraterrestrial direct
+/// normal irradiance, or [`extraterrestrial_normal_irradiance_w_m2`] of its date where the
+/// file has none; GHI from the record, or DHI + DNI cos Z where it has none (a `.wea`).
+/// `None` when DNI or DHI is missing, or when there is no sky
+/// ([`SkyCondition::from_irradiance`]).
 pub fn record_illuminance(r: &HourRecord, zenith_deg: f64) -> Option<Illuminance> {
-    let (ghi, dni, dhi, td) = (r.ghi_w_m2?, r.dni_w_m2?, r.dhi_w_m2?, r.dew_point_c?);
+    let (dni, dhi) = (r.dni_w_m2?, r.dhi_w_m2?);
+    let ghi = r
+        .ghi_w_m2
+        .unwrap_or_else(|| dhi + dni * zenith_deg.to_radians().cos().max(0.0));
+    let w = r
+        .dew_point_c
+        .map_or(DEFAULT_PRECIPITABLE_WATER_CM, precipitable_water_cm);
     let i0 = r
         .extraterrestrial_dni_w_m2
         .filter(|&v| v > 0.0)
         .unwrap_or_else(|| extraterrestrial_normal_irradiance_w_m2(r.day_of_year()));
-    let c = SkyCondition::from_irradiance(dni, dhi, zenith_deg, i0, precipitable_water_cm(td))?;
+    let c = SkyCondition::from_irradiance(dni, dhi, zenith_deg, i0, w)?;
     Some(illuminance(ghi, dni, dhi, &c))
 }
 

@@ -16,8 +16,7 @@
 //!    10⁻⁶ × its diagonal): a receiver cell cut by a surface is never bridged; and
 //! 2. the bilinear interpolant of its four exact corners agrees with the exact values at the
 //!    cell's centre and edge midpoints within [`TOLERANCE`] × the largest of those nine
-//!    values or [`MEAN_TOLERANCE`] × the mean of the lattice's exact values (the grid's mean
-//!    indirect illuminance, estimated), whichever is larger;
+//!    values;
 //!
 //! otherwise it is cut into four at those midpoints (already computed, so the check costs
 //! nothing when the cell is refined) and each quarter is checked again, down to cells without
@@ -29,15 +28,7 @@
 //! to 0.3 % of the value between neighbours 1 cm apart near the office's partition). Measured
 //! there (`tests/radiosity.rs`, 150 × 120 points at 1 cm about the partition's end), the
 //! interpolated values differ from the point gather by 0.19 % of the mean on average and
-//! 1.6 % at worst, with 20 % of the points gathered exactly (the local check alone). The
-//! floor of 1 % of the mean keeps cells whose values are small (or carry the point gather's
-//! steps of a few tenths of a lux on a bright plane) from being refined down to every point:
-//! on the office's whole work plane at 1000 × 1000 points (full solver) it cut the points
-//! gathered exactly from 2.3 % to 0.7 % and the CPU time of the gather by about 40 %, with
-//! the error against the point gather (every 997th point) at 0.11 % of the mean on average
-//! and 2.5 % at worst (0.08 % and 0.58 % with the local check alone); on
-//! `bench/large_floor.py --area 125` (hierarchical, every point) from 67 % to 53 % exact,
-//! 0.14 % on average and 3.2 % at worst (0.056 % and 0.99 %).
+//! 1.6 % at worst, with 20 % of the points gathered exactly.
 
 use super::Solution;
 use crate::illuminance::CalcGrid;
@@ -49,10 +40,6 @@ use rayon::prelude::*;
 /// Largest difference, relative to the cell's largest checked value, between the bilinear
 /// interpolant and the exact value at a cell's check points (see the module documentation).
 pub const TOLERANCE: f64 = 5e-3;
-
-/// The check's error allowed everywhere, as a fraction of the mean of the exact values at
-/// the lattice's points (the grid's mean indirect illuminance, estimated).
-pub const MEAN_TOLERANCE: f64 = 1e-2;
 
 /// Smallest lattice stride (points) at which interpolation is used.
 const MIN_STRIDE: usize = 4;
@@ -131,8 +118,6 @@ struct Exact<'a> {
     grid: &'a CalcGrid,
     occ: &'a Occluders,
     values: Vec<f64>,
-    /// The least error a check allows, lx or W/m² ([`MEAN_TOLERANCE`] × the lattice's mean).
-    floor: f64,
 }
 
 impl Exact<'_> {
@@ -180,16 +165,6 @@ impl Exact<'_> {
         Ok(())
     }
 
-    /// The mean of the exact values at the lattice's points (known).
-    fn lattice_mean(&self, xs: &[usize], ys: &[usize]) -> f64 {
-        let sum: f64 = ys
-            .iter()
-            .flat_map(|&j| xs.iter().map(move |&i| (i, j)))
-            .map(|(i, j)| self.at(i, j))
-            .sum();
-        sum / (xs.len() * ys.len()) as f64
-    }
-
     /// Whether an occluder comes within the box of the cell's receivers.
     fn crossed(&self, c: &Cell) -> bool {
         let (a, b) = (
@@ -233,7 +208,7 @@ impl Exact<'_> {
                 worst = worst.max((e - self.bilinear(c, i, j)).abs());
             }
         }
-        worst <= (TOLERANCE * largest).max(self.floor)
+        worst <= TOLERANCE * largest
     }
 }
 
@@ -256,7 +231,6 @@ impl Solution {
             grid,
             occ,
             values: vec![f64::NAN; grid.len()],
-            floor: 0.0,
         };
         let axis = |n: usize| {
             let mut t: Vec<usize> = (0..n).step_by(s).collect();
@@ -289,9 +263,6 @@ impl Solution {
             }
             ex.fill(&mut wanted, progress)?;
             wanted.clear();
-            if ex.floor == 0.0 {
-                ex.floor = MEAN_TOLERANCE * ex.lattice_mean(&xs, &ys);
-            }
             let mut next = Vec::new();
             for c in cells {
                 if !c.has_interior() {

@@ -224,9 +224,8 @@ fn hierarchical_solution_is_deterministic() {
 /// plane is not, so the lattice interpolation (`Solution::gather_grid_interpolated`, through
 /// `Prepared::evaluate`) serves it. Against the exact gather at every point: within 2.5 % of
 /// the grid's mean indirect illuminance at worst and 0.4 % on average, the tolerances of the
-/// full solver's fine grids (`tests/radiosity.rs`; measured 1.43 % and 0.28 % of 59.0 lx,
-/// 1 602 of the 6 144 points gathered exactly; with the local check alone, before the floor
-/// of 1 % of the mean, 1.43 %, 0.084 % and 2 893).
+/// full solver's fine grids (`tests/radiosity.rs`; measured 1.43 % and 0.084 % of 59.0 lx,
+/// 2 893 of the 6 144 points gathered exactly).
 #[test]
 fn hierarchical_fine_grid_is_interpolated_within_its_tolerance() {
     use illum::calc::prepare;

@@ -480,9 +480,8 @@ fn parallel_plates_exchange_light() {
 /// (`Solution::gather_grid_interpolated`, through `Prepared::evaluate`) against the exact
 /// gather at every fifth point: within 2.5 % of the grid's mean indirect illuminance at worst
 /// and 0.4 % on average (the check tolerance is 0.5 % of each cell's largest value, about the
-/// steps of the point gather's three-ray visibility, or 1 % of the lattice's mean, whichever
-/// is larger; measured 1.51 % and 0.26 %, and 1.6 % and 0.19 % with the local check alone).
-/// The coarse example grid (10 cm) is gathered exactly.
+/// steps of the point gather's three-ray visibility; measured 1.6 % and 0.19 %). The coarse
+/// example grid (10 cm) is gathered exactly.
 #[test]
 fn fine_grids_interpolate_the_indirect_light_within_the_check_tolerance() {
     use illum::calc::{prepare, Options};

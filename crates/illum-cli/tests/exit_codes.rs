@@ -63,7 +63,11 @@ fn input_errors_exit_1() {
 #[test]
 fn usage_errors_exit_2() {
     expect(&["convert", "1", "lx", "parsecs"], 2, "parsecs");
-    expect(&["convert", "1", "lx", "lm"], 2, "");
+    expect(
+        &["convert", "1", "lx", "lm"],
+        2,
+        "different kinds of quantity",
+    );
     expect(
         &[
             "sun",

@@ -273,3 +273,18 @@ daylight_factor = true
         overcast.warnings
     );
 }
+
+/// A glazed box (`tau`: a glass case) is no solid for the statistics: light reaches its
+/// inside, so its points stay in them, without the warning.
+#[test]
+fn grid_points_inside_a_glazed_box_stay_in_the_statistics() {
+    let text = partition_scene([500, 40]).replace(
+        "max = [4.02, 4.0, 1.5]",
+        "max = [4.02, 4.0, 1.5]\ntau = 0.7",
+    );
+    let r = calc(&text);
+    assert_eq!(r.grids[0].excluded, 0);
+    assert!(!warned(&r, "inside or on a solid"), "{:?}", r.warnings);
+    let opaque = calc(&partition_scene([500, 40]));
+    assert!(opaque.grids[0].excluded > 0);
+}

@@ -472,12 +472,13 @@ fn is_closed(faces: &[Polygon]) -> bool {
     !edges.is_empty() && edges.values().all(|&n| n == 2)
 }
 
-/// The scene's closed solids with their names: every `[[box]]`, and every `[[mesh]]` whose
-/// triangles close a surface (an open mesh, a single sheet or a shell with holes, has no
-/// inside and is not tested).
+/// The scene's closed opaque solids with their names: every `[[box]]`, and every `[[mesh]]`
+/// whose triangles close a surface (an open mesh, a single sheet or a shell with holes, has no
+/// inside and is not tested). A glazed one (`tau`) is left out: light reaches its inside (a
+/// glass case or an atrium), so its receivers stay in the statistics.
 fn solids(scene: &Scene) -> Vec<(&str, Solid<'_>)> {
     let mut out = Vec::new();
-    for s in &scene.surfaces {
+    for s in scene.surfaces.iter().filter(|s| s.glazing.is_none()) {
         match s.kind {
             SurfaceKind::Box => out.push((s.name.as_str(), Solid::Convex(&s.faces))),
             SurfaceKind::Mesh if is_closed(&s.faces) => {

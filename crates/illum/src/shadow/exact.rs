@@ -488,6 +488,14 @@ fn visible_with(
 /// this fraction of the whole the lit part is cut out instead ([`cut_separated`]).
 const MIN_LIT_FRACTION: f64 = 1.0 / 16.0;
 
+/// The most overlaps between shadow parts that [`lit_by_difference`] resolves (each costs a
+/// cut of the part by the earlier ones) before it leaves the receiver to the plain cutting:
+/// under many overlapping shadows the union's parts grow quadratically and the cut of the
+/// lit part is cheaper (a review's scene of 300 occluders near an L-shaped source: 7.9 CPU-s
+/// without this bound, 3.1–3.9 with it, 2.2 with the plain cutting alone; shadow100 the same
+/// with or without it).
+const MAX_OVERLAPS: usize = 64;
+
 /// |Ω(pieces) − Ω(∪ shadows ∩ pieces)|, sr: the source's view minus the union of the shadows
 /// within it, the union as disjoint convex parts (each shadow's part in each piece, less the
 /// parts before it that overlap it: most shadows overlap none and are not cut at all).
@@ -517,6 +525,7 @@ fn lit_by_difference(
         }
     }
     let mut hidden = 0.0;
+    let mut overlaps = 0;
     let mut earlier: Vec<&[P2]> = Vec::new();
     for (k, (c, b)) in parts.iter().enumerate() {
         earlier.clear();
@@ -530,7 +539,11 @@ fn lit_by_difference(
             hidden += signed_solid_angle(src, std::iter::once(c.as_slice()), p, n);
             continue;
         }
-        let rest = cut_separated(vec![c.clone()], &earlier, src.min_area, usize::MAX)?;
+        overlaps += earlier.len();
+        if overlaps > MAX_OVERLAPS {
+            return None;
+        }
+        let rest = cut_separated(vec![c.clone()], &earlier, src.min_area, 4 * MAX_OVERLAPS)?;
         hidden += signed_solid_angle(src, rest.iter().map(|q| q.as_slice()), p, n);
     }
     let lit = whole - hidden;

@@ -286,6 +286,22 @@ pub fn check_output_file(path: &Path, force: bool, inputs: &[&Path]) -> CliResul
     }
 }
 
+/// Refuses, before computing, a `--json` file that is the `--out` directory or lies in it:
+/// the set there is written whole (and may hold a file of that name), so one would replace
+/// the other.
+pub fn check_json_outside_set(json: &Path, dir: &Path) -> CliResult {
+    let parent = parent_dir(json);
+    let inside = json == dir || same_file(json, dir) || parent == dir || same_file(&parent, dir);
+    if inside {
+        return Err(CliError::usage(format!(
+            "--json {} lies in the --out directory {}, which is written as one set: give --json a path outside it (the set has its own results.json)",
+            json.display(),
+            dir.display()
+        )));
+    }
+    Ok(())
+}
+
 /// Checks, before computing, that `dir` can hold a result set: an existing, writable
 /// directory, or one that can be created (its nearest existing ancestor is a writable
 /// directory); not a file, and not one of `inputs`.

@@ -153,3 +153,27 @@ fn an_output_in_a_directory_that_takes_no_files_says_so() {
         expect(&args, 1, "/proc does not accept new files");
     }
 }
+
+/// A `--json` file in the `--out` directory (or the directory itself) is refused before
+/// computing, exit 2, and nothing is written (it would replace, or be replaced by, a file of
+/// the set).
+#[test]
+fn json_inside_the_out_set_is_refused() {
+    let d = tmpdir("jsonset");
+    let scene = repo("docs/lecture/point.toml");
+    let out = d.join("set");
+    let inside = out.join("results.json");
+    let cases = [
+        (inside.to_str().unwrap(), out.to_str().unwrap()),
+        (out.to_str().unwrap(), out.to_str().unwrap()),
+    ];
+    for (json, dir) in cases {
+        expect(
+            &["calc", &scene, "--json", json, "--out", dir, "--force"],
+            2,
+            "lies in the --out directory",
+        );
+        assert!(!out.exists(), "{json} {dir}: something was written");
+    }
+    let _ = std::fs::remove_dir_all(&d);
+}

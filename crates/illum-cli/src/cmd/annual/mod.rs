@@ -58,6 +58,9 @@ pub fn run(a: &AnnualArgs) -> CliResult {
         .chain(scene.inputs.iter().map(PathBuf::as_path))
         .collect();
     if let Some(f) = a.json.as_deref().filter(|f| *f != "-") {
+        if let Some(dir) = &a.out {
+            output::check_json_outside_set(Path::new(f), dir)?;
+        }
         output::check_output_file(Path::new(f), a.force, &inputs)?;
     }
     if let Some(dir) = &a.out {

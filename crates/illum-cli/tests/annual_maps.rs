@@ -49,6 +49,13 @@ fn the_example_maps_have_fixed_scales() {
         let svg = read(out.join(format!("workplane_{m}.svg")));
         assert!(svg.contains("white outlines: surfaces"), "{m}");
         assert!(!svg.contains("white cells"), "{m}: nothing is excluded");
+        // The title names the thresholds (the example's defaults).
+        let title = match m {
+            "da" => "workplane — daylight autonomy DA300, mean",
+            "udi" => "workplane — UDI 300–3000 lx, mean",
+            _ => "workplane — hours of direct sun above 1000 lx (ASE: &gt; 250 h), mean",
+        };
+        assert!(svg.contains(title), "{m}: no title '{title}'");
         if m == "ase" {
             assert!(
                 svg.contains("colour scale fixed at 0–3650 h (the occupied hours of the year)"),

@@ -54,6 +54,20 @@ fn map_scale(unit: &str, occupied: usize) -> (f64, String) {
     }
 }
 
+/// A map's title with the thresholds it was computed for (a picture read on its own):
+/// "daylight autonomy DA300", "hours of direct sun above 1000 lx (ASE: > 250 h)".
+fn map_title(suffix: &str, what: &str, o: &illum::annual::Options, unit: &str) -> String {
+    match suffix {
+        "da" => format!("{what} DA{}", fixed(o.da_threshold_lx, 0)),
+        "ase" => format!(
+            "hours of direct sun above {} {unit} (ASE: > {} h)",
+            fixed(o.ase_threshold_lx, 0),
+            fixed(o.ase_hours, 0)
+        ),
+        _ => what.to_string(),
+    }
+}
+
 /// Each grid's and point's base file name (unique without case; not "hours" or "hourly").
 fn base_names(scene: &Scene) -> Vec<String> {
     let mut used: HashSet<String> = ["hours", "hourly", "direct_sun", "results"]
@@ -255,6 +269,7 @@ pub fn write_out(
                     .collect();
                 let shown = if kept.is_empty() { &values } else { &kept };
                 let mean = shown.iter().sum::<f64>() / shown.len().max(1) as f64;
+                let what = map_title(suffix, what, &results.options.metrics, unit);
                 let title = format!("{} — {what}, mean {} {u}", g.name, fixed(mean, 1));
                 // Every sensor excluded: the figures are over all of them, and so is the map.
                 let mask = if kept.is_empty() {

@@ -3,15 +3,6 @@
 
 mod common;
 use common::*;
-use std::path::PathBuf;
-
-fn repo(p: &str) -> String {
-    PathBuf::from(env!("CARGO_MANIFEST_DIR"))
-        .join("../..")
-        .join(p)
-        .to_string_lossy()
-        .into_owned()
-}
 
 fn example() -> String {
     repo("examples/annual.toml")
@@ -19,13 +10,6 @@ fn example() -> String {
 
 fn epw() -> String {
     repo("examples/weather/USA_CO_Golden-NREL.724666_TMY3.epw")
-}
-
-fn tmpdir(tag: &str) -> PathBuf {
-    let d = std::env::temp_dir().join(format!("illum-annual-{tag}-{}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&d);
-    std::fs::create_dir_all(&d).unwrap();
-    d
 }
 
 #[test]

@@ -7,21 +7,6 @@ mod common;
 use common::*;
 use std::path::{Path, PathBuf};
 
-fn repo(p: &str) -> String {
-    PathBuf::from(env!("CARGO_MANIFEST_DIR"))
-        .join("../..")
-        .join(p)
-        .to_string_lossy()
-        .into_owned()
-}
-
-fn tmpdir(tag: &str) -> PathBuf {
-    let d = std::env::temp_dir().join(format!("illum-glazing-{tag}-{}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&d);
-    std::fs::create_dir_all(&d).unwrap();
-    d
-}
-
 /// τ(60°) of a pane of τₙ = 0.7: 0.7 × 0.8609 (the glazing module's published curve, the
 /// Radiance `glass` model).
 const TAU_60: f64 = 0.7 * 0.8609;

@@ -7,21 +7,6 @@ use common::*;
 use illum_plot::rooms::{OPENING_COLOUR, WALL_COLOUR};
 use std::path::{Path, PathBuf};
 
-fn repo(p: &str) -> String {
-    PathBuf::from(env!("CARGO_MANIFEST_DIR"))
-        .join("../..")
-        .join(p)
-        .to_string_lossy()
-        .into_owned()
-}
-
-fn tmpdir(tag: &str) -> PathBuf {
-    let d = std::env::temp_dir().join(format!("illum-annual-maps-{tag}-{}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&d);
-    std::fs::create_dir_all(&d).unwrap();
-    d
-}
-
 fn annual_out(scene: &str, out: &Path) {
     let o = illum(&[
         "annual",

@@ -4,23 +4,7 @@
 //! `--force`).
 
 mod common;
-use common::{illum, stderr};
-use std::path::PathBuf;
-
-fn repo(p: &str) -> String {
-    PathBuf::from(env!("CARGO_MANIFEST_DIR"))
-        .join("../..")
-        .join(p)
-        .to_string_lossy()
-        .into_owned()
-}
-
-fn tmpdir(tag: &str) -> PathBuf {
-    let d = std::env::temp_dir().join(format!("illum-exit-{tag}-{}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&d);
-    std::fs::create_dir_all(&d).unwrap();
-    d
-}
+use common::{illum, repo, stderr, tmpdir};
 
 /// Runs `args` and checks the exit code and that stderr names `needle`.
 fn expect(args: &[&str], code: i32, needle: &str) {

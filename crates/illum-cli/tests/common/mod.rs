@@ -25,3 +25,27 @@ pub fn stderr(o: &Output) -> String {
 pub fn json(o: &Output) -> serde_json::Value {
     serde_json::from_slice(&o.stdout).unwrap_or_else(|e| panic!("bad JSON ({e}): {}", stdout(o)))
 }
+
+/// A path in the repository, from its root (`examples/office.toml`).
+pub fn repo(p: &str) -> String {
+    std::path::PathBuf::from(env!("CARGO_MANIFEST_DIR"))
+        .join("../..")
+        .join(p)
+        .to_string_lossy()
+        .into_owned()
+}
+
+/// A fresh, empty scratch directory for `tag`, unique to this test binary and process.
+pub fn tmpdir(tag: &str) -> std::path::PathBuf {
+    let exe = std::env::current_exe().expect("the test binary's path");
+    let stem = exe.file_stem().map(|s| s.to_string_lossy().into_owned());
+    let name = format!(
+        "illum-{}-{tag}-{}",
+        stem.unwrap_or_default(),
+        std::process::id()
+    );
+    let d = std::env::temp_dir().join(name);
+    let _ = std::fs::remove_dir_all(&d);
+    std::fs::create_dir_all(&d).unwrap();
+    d
+}

@@ -461,6 +461,16 @@ fn duplicates_name_the_table_and_both_lines() {
     );
 }
 
+/// A TOML syntax error names the file, the line and "TOML", with no empty key after it
+/// (it read "t.toml:1: TOML: : unclosed table").
+#[test]
+fn syntax_errors_name_no_empty_key() {
+    let e = scene("[calc\nx = 1\n").unwrap_err();
+    let text = e.to_string();
+    assert!(text.starts_with("t.toml:1: TOML: unclosed table"), "{text}");
+    assert_eq!(e.field, "TOML");
+}
+
 /// A missing file is named by the path it was looked for at (issue 22).
 #[test]
 fn missing_files_give_the_resolved_path() {

@@ -168,8 +168,8 @@ pub fn prepare(
     let mut warnings = Vec::new();
     if !scene.lights.is_empty() {
         warnings.push(format!(
-            "the scene's {} light(s) are not used: the weather file gives the sun and the sky of every hour",
-            scene.lights.len()
+            "the scene's {} not used: the weather file gives the sun and the sky of every hour",
+            crate::units::count(scene.lights.len(), "light is", "lights are")
         ));
     }
     progress.stage("hourly skies");

@@ -55,7 +55,12 @@ impl<'a> Source<'a> {
         SceneError {
             path: self.path.to_path_buf(),
             line,
-            field: format!("{table}: {key}"),
+            // A whole-table or whole-file fault (a TOML syntax error) names no key.
+            field: if key.is_empty() {
+                table.to_string()
+            } else {
+                format!("{table}: {key}")
+            },
             message: message.into(),
         }
     }

@@ -128,3 +128,22 @@ fn the_key_is_read_and_checked() {
         "{e}"
     );
 }
+
+/// The results say how many sun nodes were kept when the sun has a grid of its own (some of
+/// the grid, not all: at 40° N the sun never reaches the north sky), and nothing without.
+#[test]
+fn the_results_count_the_sun_nodes() {
+    let sc = room("");
+    let w = weather(40.0);
+    let count = |sun: Option<SkyGrid>| {
+        let (r, _) = annual::run(&sc, &w, &options(&sc, sun), &Silent).unwrap();
+        r.discretisation.indirect_sun_nodes
+    };
+    assert_eq!(count(None), None);
+    let n = count(Some(SkyGrid::new(4))).unwrap();
+    assert!(
+        n > 0 && n < SkyGrid::new(4).len(),
+        "{n} of {}",
+        SkyGrid::new(4).len()
+    );
+}

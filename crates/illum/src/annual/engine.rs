@@ -310,6 +310,12 @@ impl AnnualPrepared {
         self.lit.len()
     }
 
+    /// Nodes of the interreflected sun: the interreflected sky's grid, or with
+    /// `indirect_sun_rings` its own grid's nodes in the sun's band of the sky.
+    pub fn indirect_sun_nodes(&self) -> usize {
+        self.layout.sun.len()
+    }
+
     /// Interreflection patches (0 without interreflection).
     pub fn patch_count(&self) -> usize {
         self.indirect

@@ -66,6 +66,10 @@ pub struct Discretisation {
     pub sky_step_deg: f64,
     /// Nodes of the interreflected sky and sun grid.
     pub indirect_nodes: usize,
+    /// Nodes of the interreflected sun when it has a grid of its own (`indirect_sun_rings`):
+    /// the nodes the sun reaches at the site's latitude; absent otherwise.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub indirect_sun_nodes: Option<usize>,
     /// Interreflection patches.
     pub patches: usize,
     /// Sensors.
@@ -402,6 +406,7 @@ impl<'a> Gather<'a> {
                 sky_nodes: p.options().sky.len(),
                 sky_step_deg: p.options().sky.step_rad().to_degrees(),
                 indirect_nodes: p.options().indirect_sky.len(),
+                indirect_sun_nodes: p.options().indirect_sun.map(|_| p.indirect_sun_nodes()),
                 patches: p.patch_count(),
                 sensors: p.sensor_count(),
             },

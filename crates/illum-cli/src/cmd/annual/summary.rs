@@ -47,11 +47,13 @@ pub fn summary(r: &AnnualResults) -> String {
     let d = &r.discretisation;
     let _ = writeln!(
         t,
-        "sky: {} nodes ({}° grid), interreflection: {} patches × {} nodes",
+        "sky: {} nodes ({}° grid), interreflection: {} patches × {} nodes{}",
         d.sky_nodes,
         fixed(d.sky_step_deg, 0),
         d.patches,
-        d.indirect_nodes
+        d.indirect_nodes,
+        d.indirect_sun_nodes
+            .map_or(String::new(), |n| format!(", the sun's {n} nodes"))
     );
     let (da, sda_t, ase, ase_h) = (
         fixed(o.da_threshold_lx, 0),

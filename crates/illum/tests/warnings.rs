@@ -288,3 +288,20 @@ fn grid_points_inside_a_glazed_box_stay_in_the_statistics() {
     let opaque = calc(&partition_scene([500, 40]));
     assert!(opaque.grids[0].excluded > 0);
 }
+
+/// A `[[point]]` inside an opaque box is warned about (its value is light leaking in); one
+/// beside it is not.
+#[test]
+fn a_point_inside_a_solid_is_reported() {
+    let with_point = |x: f64| {
+        partition_scene([50, 40]) + &format!("[[point]]\nname = \"p\"\nposition = [{x}, 3, 0.8]\n")
+    };
+    let inside = calc(&with_point(4.0));
+    assert!(
+        warned(&inside, "point 'p' lies inside a solid ('partition')"),
+        "{:?}",
+        inside.warnings
+    );
+    let beside = calc(&with_point(4.5));
+    assert!(!warned(&beside, "point 'p'"), "{:?}", beside.warnings);
+}

@@ -172,6 +172,7 @@ pub fn prepare(
             crate::units::count(scene.lights.len(), "light is", "lights are")
         ));
     }
+    warnings.extend(crate::calc::points_inside_solids(scene));
     progress.stage("hourly skies");
     let sun = match options.indirect_sun {
         Some(g) => SunNodes::band(g, weather.site.latitude_deg),

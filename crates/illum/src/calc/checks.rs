@@ -568,6 +568,42 @@ pub(super) fn no_light_warning(scene: &Scene) -> Option<String> {
     })
 }
 
+/// A warning for each of the scene's `[[point]]`s that lies inside a closed opaque solid (a
+/// `[[box]]` or a closed `[[mesh]]`, as for grids; on a face it looks out of, it is kept
+/// quiet). A point keeps its value — it is one receiver, with no statistics to leave — but
+/// what it reports is light that leaks into the solid: probably a misplaced point.
+pub(crate) fn points_inside_solids(scene: &Scene) -> Vec<String> {
+    if scene.points.is_empty() {
+        return Vec::new();
+    }
+    let solids = solids(scene);
+    let inside = |p: &crate::scene::ScenePoint| -> Vec<&str> {
+        let r = p.receiver;
+        let eps = 1e-9 * (1.0 + r.position.abs().max_element());
+        let lifted = r.position + r.normal * (2.0 * eps);
+        solids
+            .iter()
+            .filter(|(_, s)| s.holds(r.position, eps) && s.holds(lifted, eps))
+            .map(|(n, _)| *n)
+            .collect()
+    };
+    scene
+        .points
+        .iter()
+        .filter_map(|p| {
+            let names = inside(p);
+            (!names.is_empty()).then(|| {
+                format!(
+                    "point '{}' lies inside {} ('{}'): its value is only the light that leaks in (a misplaced point?)",
+                    p.name,
+                    if names.len() == 1 { "a solid" } else { "solids" },
+                    names.join("', '")
+                )
+            })
+        })
+        .collect()
+}
+
 /// The warning of a grid with points inside solids.
 pub(super) fn inside_warning(g: &CalcGrid, excluded: usize, solids: &[String]) -> String {
     format!(

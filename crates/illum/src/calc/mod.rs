@@ -20,6 +20,7 @@
 //! [`prepare_with`] report to a [`Progress`] (work, stage, warnings) and stop when it asks.
 
 mod checks;
+pub(crate) use checks::points_inside_solids;
 mod kinds;
 mod observers;
 mod prepared;
@@ -227,6 +228,9 @@ pub fn run_prepared(
         });
     }
     let points = points(scene, prepared, progress, &mut shadows)?;
+    for w in points_inside_solids(scene) {
+        warn(w);
+    }
     if let Some(w) = checks::tolerance_warning(&shadows, &scene.calc.shadow) {
         warn(w);
     }

@@ -24,6 +24,21 @@ fn entries(dir: &std::path::Path) -> Vec<String> {
     names
 }
 
+/// `illum annual examples/annual.toml --weather <bundled EPW> --out dir -q`.
+fn annual_into(dir: &std::path::Path) -> Command {
+    let mut c = Command::new(env!("CARGO_BIN_EXE_illum"));
+    c.args([
+        "annual",
+        &repo("examples/annual.toml"),
+        "--weather",
+        &repo("examples/weather/USA_CO_Golden-NREL.724666_TMY3.epw"),
+        "--out",
+        dir.to_str().unwrap(),
+        "-q",
+    ]);
+    c
+}
+
 /// A failure injected into the last file of the set: while the run computes (its
 /// `hourly.npy` temporary exists), a directory is put where `direct_sun.npy` goes, which
 /// passed the checks made before computing. The run fails naming that file, and leaves no
@@ -32,16 +47,7 @@ fn entries(dir: &std::path::Path) -> Vec<String> {
 fn a_matrix_that_cannot_be_written_leaves_no_partial_set() {
     let dir = std::env::temp_dir().join(format!("illum-annual-set-{}", std::process::id()));
     let _ = std::fs::remove_dir_all(&dir);
-    let child = Command::new(env!("CARGO_BIN_EXE_illum"))
-        .args([
-            "annual",
-            &repo("examples/annual.toml"),
-            "--weather",
-            &repo("examples/weather/USA_CO_Golden-NREL.724666_TMY3.epw"),
-            "--out",
-            dir.to_str().unwrap(),
-            "-q",
-        ])
+    let child = annual_into(&dir)
         .stdout(Stdio::piped())
         .stderr(Stdio::piped())
         .spawn()
@@ -69,18 +75,7 @@ fn a_matrix_that_cannot_be_written_leaves_no_partial_set() {
     assert_eq!(entries(&dir), [".illum.lock", "direct_sun.npy"]);
     // Without the obstacle the same command writes the whole set.
     std::fs::remove_dir(dir.join("direct_sun.npy")).unwrap();
-    let o = Command::new(env!("CARGO_BIN_EXE_illum"))
-        .args([
-            "annual",
-            &repo("examples/annual.toml"),
-            "--weather",
-            &repo("examples/weather/USA_CO_Golden-NREL.724666_TMY3.epw"),
-            "--out",
-            dir.to_str().unwrap(),
-            "-q",
-        ])
-        .output()
-        .unwrap();
+    let o = annual_into(&dir).output().unwrap();
     assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
     let names = entries(&dir);
     for n in [

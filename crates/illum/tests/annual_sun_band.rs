@@ -5,34 +5,15 @@
 use illum::annual::{self, AnnualOptions, SkyGrid};
 use illum::progress::Silent;
 use illum::scene;
-use illum::weather::{HourRecord, Site, Weather};
+use illum::weather::Weather;
 use std::path::Path;
+
+mod common;
 
 /// Every 9th day of a year, 24 hours each, DNI 600 and DHI 120 W/m², dew point 5 °C, at
 /// `latitude_deg`, 105° W, UTC−7.
 fn weather(latitude_deg: f64) -> Weather {
-    use chrono::{Datelike, NaiveDate};
-    let mut records = Vec::new();
-    let start = NaiveDate::from_ymd_opt(2026, 1, 1).unwrap();
-    for d in (0..365).step_by(9) {
-        let date = start + chrono::Days::new(d);
-        for hour in 1..=24u32 {
-            let mut r = HourRecord::empty(records.len() + 1, 2026, date.month(), date.day(), hour);
-            let t0 = date.and_hms_opt(0, 0, 0).unwrap().and_utc().timestamp() as f64;
-            r.start_unix_s = t0 + (hour as f64 - 1.0 + 7.0) * 3600.0;
-            r.end_unix_s = r.start_unix_s + 3600.0;
-            r.dni_w_m2 = Some(600.0);
-            r.dhi_w_m2 = Some(120.0);
-            r.ghi_w_m2 = Some(420.0);
-            r.dew_point_c = Some(5.0);
-            records.push(r);
-        }
-    }
-    Weather {
-        site: Site::new(latitude_deg, -105.0, -7.0, 1600.0),
-        records,
-        warnings: Vec::new(),
-    }
+    common::weather_at(latitude_deg, 9, 600.0, 120.0)
 }
 
 /// A room with a window in each of its four walls (the sun enters from every azimuth it

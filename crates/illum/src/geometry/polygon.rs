@@ -175,6 +175,32 @@ impl Polygon {
     pub fn vertex_centre(&self) -> DVec3 {
         self.vertices.iter().copied().sum::<DVec3>() / self.vertices.len() as f64
     }
+
+    /// Whether the polygon is strictly convex ([`is_convex`] about its own normal).
+    pub fn is_convex(&self) -> bool {
+        is_convex(&self.vertices, self.normal)
+    }
+}
+
+/// Whether the planar loop `v` turns strictly the same way at every corner about the
+/// normal `n` (counter-clockwise seen from `n`'s side): a convex polygon, no collinear
+/// corners.
+///
+/// ```
+/// use illum::geometry::{polygon::is_convex, DVec3};
+/// let square = [DVec3::ZERO, DVec3::X, DVec3::new(1.0, 1.0, 0.0), DVec3::Y];
+/// assert!(is_convex(&square, DVec3::Z));
+/// assert!(!is_convex(&square, -DVec3::Z));
+/// let dart = [DVec3::ZERO, DVec3::new(2.0, 1.0, 0.0), DVec3::new(0.0, 2.0, 0.0), DVec3::new(0.5, 1.0, 0.0)];
+/// assert!(!is_convex(&dart, DVec3::Z));
+/// ```
+pub fn is_convex(v: &[DVec3], n: DVec3) -> bool {
+    let k = v.len();
+    k >= 3
+        && (0..k).all(|i| {
+            let (a, b, c) = (v[i], v[(i + 1) % k], v[(i + 2) % k]);
+            (b - a).cross(c - b).dot(n) > 0.0
+        })
 }
 
 fn orient(a: (f64, f64), b: (f64, f64), c: (f64, f64)) -> f64 {

@@ -153,7 +153,7 @@ impl Panes {
         let mut convex = Vec::new();
         for (poly, g) in faces {
             let v = poly.vertices();
-            convex.push(is_convex(v, poly.normal()).then(|| v.to_vec()));
+            convex.push(crate::geometry::polygon::is_convex(v, poly.normal()).then(|| v.to_vec()));
             for t in poly.triangulate() {
                 tris.push(Triangle::new(v[t[0]], v[t[1]], v[t[2]]));
                 pane_of.push(panes.len());
@@ -278,16 +278,6 @@ impl Crossed {
     fn iter(&self) -> impl Iterator<Item = usize> + '_ {
         self.few[..self.count].iter().chain(&self.more).copied()
     }
-}
-
-/// Whether the planar polygon `v` (unit normal `n`) is convex: every turn the same way.
-fn is_convex(v: &[DVec3], n: DVec3) -> bool {
-    let k = v.len();
-    k >= 3
-        && (0..k).all(|i| {
-            let (a, b, c) = (v[i], v[(i + 1) % k], v[(i + 2) % k]);
-            (b - a).cross(c - b).dot(n) > 0.0
-        })
 }
 
 /// Angular margin of [`Panes::crossed_by_cone`], radians: a cone vertex within it of a

@@ -53,11 +53,8 @@ impl<'a> Source<'a> {
             [d.dot(frame.x), d.dot(frame.y)]
         };
         let v2: Vec<P2> = verts.iter().map(|&x| to2(x)).collect();
-        let k = v2.len();
-        let convex = (0..k).all(|i| {
-            let (a, b, c) = (v2[i], v2[(i + 1) % k], v2[(i + 2) % k]);
-            (b[0] - a[0]) * (c[1] - b[1]) - (b[1] - a[1]) * (c[0] - b[0]) > 0.0
-        });
+        // The frame's z is the normal, so convex about it is counter-clockwise in v2.
+        let convex = poly.is_convex();
         Source {
             poly,
             triangles,

@@ -14,6 +14,11 @@ pub fn parse(text: &str) -> scene::Scene {
 /// A synthetic year of every `step`-th day, 24 hours each, all with the given DNI and DHI
 /// (W/m²; GHI = DHI + DNI / 2) and a dew point of 5 °C, at 40° N, 105° W, 1800 m, UTC−7.
 pub fn weather(step: u32, dni: f64, dhi: f64) -> Weather {
+    weather_at(40.0, step, dni, dhi)
+}
+
+/// [`weather`] at `latitude_deg` (105° W, 1800 m, UTC−7).
+pub fn weather_at(latitude_deg: f64, step: u32, dni: f64, dhi: f64) -> Weather {
     use chrono::{Datelike, NaiveDate};
     let mut records = Vec::new();
     let start = NaiveDate::from_ymd_opt(2026, 1, 1).unwrap();
@@ -33,7 +38,7 @@ pub fn weather(step: u32, dni: f64, dhi: f64) -> Weather {
         }
     }
     Weather {
-        site: Site::new(40.0, -105.0, -7.0, 1800.0),
+        site: Site::new(latitude_deg, -105.0, -7.0, 1800.0),
         records,
         warnings: Vec::new(),
     }

@@ -12,7 +12,7 @@ high setting takes minutes to an hour on a shared machine). When the reference h
 direct-sun matrix, the mean-lx reference is "SETTING, exact sun": its total with the smeared
 sun replaced by the LM-83 point sun (radiance_point_sun: gendaylit + one rtrace -ab 0 ray per
 sensor and sunlit hour), which is also the ASE reference. Times are wall and CPU seconds
-(wait4, user + system).
+(wait4: user + system of the command and its children, printed to 0.01 s).
 
 Radiance (pyradiance's wheel: epw2wea, gendaymtx, rfluxmtx, dctimestep, rmtxop), the usual
 2-phase workflow: `epw2wea`; `gendaymtx -m MF` (Reinhart sky, the sun in the patches) for the
@@ -415,7 +415,8 @@ def point_sun_ase(r, grid_sizes):
 
 
 def fmt_cpu(r):
-    return "—" if r.get("cpu_s") is None else f"{r['cpu_s']:.1f}"
+    """CPU seconds (user + system, from the child's resource usage) to 0.01 s."""
+    return "—" if r.get("cpu_s") is None else f"{r['cpu_s']:.2f}"
 
 
 def bench(a, weather, env, tmp):
@@ -462,7 +463,7 @@ def bench(a, weather, env, tmp):
     out += ["", f"Reference: Radiance {ref_name}."]
     if "usual" in rad:
         u = rad["usual"]
-        out += [f"Time ratio Radiance usual / illum: {u['seconds'] / base['seconds']:.1f}× wall, {u['cpu_s'] / base['cpu_s']:.1f}× CPU."]
+        out += [f"Time ratio Radiance usual / illum: {u['seconds'] / base['seconds']:.2f}× wall, {u['cpu_s'] / base['cpu_s']:.2f}× CPU."]
     if base["shading"]:
         out += ["", "Note: LM-83 shading is on in illum's run and not in Radiance's."]
     out += ["", "Growth with sensors (end to end):", "", "| grid spacing (m) | sensors | illum (s) | illum CPU (s) | illum MiB | Radiance usual (s) | Radiance CPU (s) | Radiance MiB |", "|---|---|---|---|---|---|---|---|"]

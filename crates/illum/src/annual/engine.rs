@@ -426,11 +426,13 @@ impl AnnualPrepared {
             .collect::<Result<Vec<_>, _>>()?;
         let block = Block::new(&rows);
         let mut buf = Vec::new();
+        let mut dots = vec![0.0; sensors.len()];
         for h in &self.lit {
             block.gather(&h.multipliers, &mut buf);
+            block.dots(&buf, &mut dots);
             for (s, r) in sensors.iter().enumerate() {
                 let direct = h.sun.as_ref().map_or(0.0, |x| self.sun_direct(x, r));
-                total[s * nh + h.record] = (block.dot(s, &buf) + direct) as f32;
+                total[s * nh + h.record] = (dots[s] + direct) as f32;
                 sun[s * nh + h.record] = direct as f32;
             }
         }

@@ -7,8 +7,13 @@
 //! fixed order. A skipped group adds exact zeros to every partial sum, so a sensor's result
 //! has the same bits in any block (any sensor range).
 
+use multiversion::multiversion;
+
 /// Partial sums of a dot product (and the width of a column group).
 pub(super) const LANES: usize = 4;
+
+/// Rows whose dot products [`Block::dots`] interleaves (independent sums in flight).
+const ROWS_AT_ONCE: usize = 4;
 
 /// The coefficient rows of a block of sensors, keeping only the column groups (of
 /// [`LANES`] columns) that are non-zero in some row.
@@ -51,9 +56,48 @@ impl Block {
     }
 
     /// Row `s` times the gathered multipliers `buf`.
-    pub(super) fn dot(&self, s: usize, buf: &[f64]) -> f64 {
+    #[cfg(test)]
+    fn dot(&self, s: usize, buf: &[f64]) -> f64 {
         let n = self.kept();
         dot(&self.packed[s * n..(s + 1) * n], buf)
+    }
+
+    /// Every row times the gathered multipliers `buf`, into `out` (one value per row, `out`
+    /// as long as the block has rows): the same bits as each row's own dot product (the same
+    /// partial sums in the same order), [`ROWS_AT_ONCE`] rows interleaved so that their
+    /// independent sums overlap.
+    pub(super) fn dots(&self, buf: &[f64], out: &mut [f64]) {
+        let n = self.kept();
+        if n == 0 {
+            out.fill(dot(&[], &[]));
+            return;
+        }
+        dots_into(&self.packed, n, buf, out);
+    }
+}
+
+/// `out[s]` = row `s` of `packed` (rows of `n` values, `n` a multiple of [`LANES`]) times
+/// `b`, each as [`dot`] computes it.
+#[multiversion(targets("x86_64+avx2+fma", "x86_64+avx", "aarch64+neon"))]
+fn dots_into(packed: &[f64], n: usize, b: &[f64], out: &mut [f64]) {
+    let quads = out.len() / ROWS_AT_ONCE;
+    for (q, o) in out.chunks_exact_mut(ROWS_AT_ONCE).enumerate() {
+        let r = &packed[q * ROWS_AT_ONCE * n..(q + 1) * ROWS_AT_ONCE * n];
+        let mut acc = [[0.0f64; LANES]; ROWS_AT_ONCE];
+        for (i, y) in b[..n].chunks_exact(LANES).enumerate() {
+            for (k, a) in acc.iter_mut().enumerate() {
+                let x = &r[k * n + i * LANES..k * n + (i + 1) * LANES];
+                for ((s, x), y) in a.iter_mut().zip(x).zip(y) {
+                    *s += x * y;
+                }
+            }
+        }
+        for (o, a) in o.iter_mut().zip(&acc) {
+            *o = (a[0] + a[1]) + (a[2] + a[3]);
+        }
+    }
+    for (s, o) in out.iter_mut().enumerate().skip(quads * ROWS_AT_ONCE) {
+        *o = dot(&packed[s * n..(s + 1) * n], b);
     }
 }
 
@@ -111,6 +155,12 @@ mod tests {
             assert_eq!(all.dot(s, &buf).to_bits(), full(r, &m).to_bits());
             let exact: f64 = r.iter().zip(&m).map(|(a, b)| a * b).sum();
             assert!((all.dot(s, &buf) - exact).abs() < 1e-12 * exact.abs());
+        }
+        // All rows at once (four interleaved, then the remainder): the same bits.
+        let mut out = vec![f64::NAN; rows.len()];
+        all.dots(&buf, &mut out);
+        for (s, o) in out.iter().enumerate() {
+            assert_eq!(o.to_bits(), all.dot(s, &buf).to_bits(), "row {s}");
         }
     }
 }

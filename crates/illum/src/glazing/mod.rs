@@ -211,13 +211,14 @@ impl Panes {
     }
 
     /// [`Panes::transmittance_through`] with each pane's τ(θ) from its table
-    /// ([`TabulatedTransmittance`]: relative error below 10⁻¹³ per pane): for the many
-    /// quadrature nodes of the annual daylight coefficients.
+    /// ([`TabulatedTransmittance`]: relative error below 10⁻¹³ per pane), for the many
+    /// quadrature nodes of the annual daylight coefficients. `d` must be a unit vector (the
+    /// nodes are): it is not normalised again.
+    #[inline]
     pub fn transmittance_through_tabulated(&self, crossed: &[usize], d: DVec3) -> f64 {
-        let dn = d.normalize();
         crossed
             .iter()
-            .map(|&k| self.tables[k].transmittance(self.panes[k].0.dot(dn)))
+            .map(|&k| self.tables[k].transmittance(self.panes[k].0.dot(d)))
             .product()
     }
 

@@ -55,7 +55,9 @@ impl TabulatedTransmittance {
     }
 
     /// τ(θ) for `cos_theta` = |cos θ| (clamped to [0, 1]), within the module doc's error of
-    /// [`Glazing::transmittance`].
+    /// [`Glazing::transmittance`]. The polynomial by Estrin's scheme (pairs, then u², then
+    /// u⁴: a shorter chain of dependent operations than Horner's).
+    #[inline]
     pub fn transmittance(&self, cos_theta: f64) -> f64 {
         let c = cos_theta.abs().min(1.0);
         if !(TABLE_FROM..1.0).contains(&c) {
@@ -65,11 +67,11 @@ impl TabulatedTransmittance {
         let i = (x as usize).min(PIECES - 1);
         let u = 2.0 * (x - i as f64) - 1.0;
         let a = &self.coef[i];
-        let mut s = a[POINTS - 1];
-        for k in (0..POINTS - 1).rev() {
-            s = s * u + a[k];
-        }
-        s
+        let u2 = u * u;
+        let u4 = u2 * u2;
+        let low = (a[0] + a[1] * u) + (a[2] + a[3] * u) * u2;
+        let high = (a[4] + a[5] * u) + (a[6] + a[7] * u) * u2;
+        low + high * u4
     }
 }
 

@@ -345,9 +345,12 @@ impl Sky {
     }
 
     /// [`Sky::relative_luminance`] of every unit direction of `dirs`, into `out` (cleared
-    /// first): the same values, bit for bit, with the gradation term 1 + a exp(b / cos Z) of
-    /// the CIE and Perez models computed once per run of consecutive directions of the same
-    /// altitude (the rings of a sky grid) instead of once per direction.
+    /// first), with the gradation term 1 + a exp(b / cos Z) of the CIE and Perez models
+    /// computed once per run of consecutive directions of the same altitude (the rings of a
+    /// sky grid) instead of once per direction. For the Perez model the indicatrix's
+    /// exp(d χ) of every direction is computed in one vectorised pass ([`exp_in_place`],
+    /// relative error below 10⁻¹⁵ against libm): the values agree with
+    /// [`Sky::relative_luminance`] to a few units in the last place, not bit for bit.
     pub fn relative_luminances(&self, dirs: &[DVec3], out: &mut Vec<f64>) {
         out.clear();
         let [a, b, c, d, e] = self.params;
@@ -356,11 +359,18 @@ impl Sky {
             out.extend(dirs.iter().map(|w| self.relative_luminance(*w)));
             return;
         }
+        // d χ of every direction, then e^(d χ) in place.
+        out.extend(
+            dirs.iter()
+                .map(|w| d * w.dot(self.sun).clamp(-1.0, 1.0).acos()),
+        );
+        exp_in_place(out);
         // (cos Z, its gradation term) of the last direction: a ring shares w.z exactly.
         let mut last = (f64::NAN, 1.0);
-        out.extend(dirs.iter().map(|w| {
+        for (o, w) in out.iter_mut().zip(dirs) {
             if w.z < 0.0 {
-                return 0.0;
+                *o = 0.0;
+                continue;
             }
             let cz = w.z.clamp(0.0, 1.0);
             if cz.to_bits() != last.0.to_bits() {
@@ -372,10 +382,9 @@ impl Sky {
                 last = (cz, g);
             }
             let cos_chi = w.dot(self.sun).clamp(-1.0, 1.0);
-            let chi = cos_chi.acos();
-            let f = 1.0 + c * (d * chi).exp() + e * cos_chi * cos_chi;
-            (f * last.1).max(0.0) * self.norm
-        }));
+            let f = 1.0 + c * *o + e * cos_chi * cos_chi;
+            *o = (f * last.1).max(0.0) * self.norm;
+        }
     }
 
     /// L(ω), cd/m² (or W/(m²·sr)).
@@ -451,6 +460,68 @@ impl Sky {
         self.illuminance(DVec3::Z)
     }
 }
+
+/// Arguments beyond which [`exp_in_place`] leaves the work to libm (2^k stays a normal
+/// number inside).
+const EXP_RANGE: f64 = 700.0;
+
+/// e^x for every x of `xs`, in place, vectorised: x = k ln 2 + r (k the nearest integer to
+/// x / ln 2, r by Cody–Waite's two-part ln 2, |r| ≤ 0.347), e^r by its Taylor polynomial of
+/// degree 13 (truncation below 10⁻¹⁷ relative), times 2^k built from its bits. Measured
+/// against libm's `exp` at 2·10⁶ points of [−700, 700] and [−40, 40]: relative difference
+/// below 10⁻¹⁵ (the test below). Any x outside [−700, 700] (or NaN): libm for the whole slice.
+fn exp_in_place(xs: &mut [f64]) {
+    if xs.iter().all(|x| x.abs() <= EXP_RANGE) {
+        exp_poly_slice(xs);
+    } else {
+        xs.iter_mut().for_each(|x| *x = x.exp());
+    }
+}
+
+#[multiversion::multiversion(targets("x86_64+avx2+fma", "x86_64+avx", "aarch64+neon"))]
+fn exp_poly_slice(xs: &mut [f64]) {
+    for x in xs.iter_mut() {
+        *x = exp_poly(*x);
+    }
+}
+
+/// e^x for |x| ≤ [`EXP_RANGE`], branch-free (see [`exp_in_place`]).
+#[inline(always)]
+fn exp_poly(x: f64) -> f64 {
+    // 1.5 · 2⁵²: adding it rounds to an integer, held in the low bits of the sum.
+    const SHIFT: f64 = 6_755_399_441_055_744.0;
+    // ln 2 = LN2_HI + LN2_LO, LN2_HI with its low 21 bits zero (k · LN2_HI exact).
+    const LN2_HI: f64 = 6.931_471_803_691_238_2e-1;
+    const LN2_LO: f64 = 1.908_214_929_270_587_7e-10;
+    let t = x * std::f64::consts::LOG2_E + SHIFT;
+    let k = t - SHIFT;
+    let r = (x - k * LN2_HI) - k * LN2_LO;
+    // Σ rⁿ/n!, n ≤ 13, by Horner from the top.
+    let mut q = 0.0;
+    for &cn in EXP_TAYLOR.iter().rev() {
+        q = q * r + cn;
+    }
+    let ki = (t.to_bits() as i64).wrapping_sub(SHIFT.to_bits() as i64);
+    q * f64::from_bits(((ki + 1023) as u64) << 52)
+}
+
+/// 1/n! for n = 0 … 13.
+const EXP_TAYLOR: [f64; 14] = [
+    1.0,
+    1.0,
+    1.0 / 2.0,
+    1.0 / 6.0,
+    1.0 / 24.0,
+    1.0 / 120.0,
+    1.0 / 720.0,
+    1.0 / 5040.0,
+    1.0 / 40_320.0,
+    1.0 / 362_880.0,
+    1.0 / 3_628_800.0,
+    1.0 / 39_916_800.0,
+    1.0 / 479_001_600.0,
+    1.0 / 6_227_020_800.0,
+];
 
 #[cfg(test)]
 mod tests {
@@ -539,9 +610,42 @@ mod tests {
             s.relative_luminances(&dirs, &mut got);
             assert_eq!(got.len(), dirs.len());
             for (w, g) in dirs.iter().zip(&got) {
-                assert_eq!(g.to_bits(), s.relative_luminance(*w).to_bits(), "{w}");
+                // Bit for bit but for the Perez indicatrix's vectorised exp (< 10⁻¹⁵
+                // relative): a few units in the last place.
+                let want = s.relative_luminance(*w);
+                assert!((g - want).abs() <= 1e-14 * want, "{w}: {g} vs {want}");
+                if !matches!(model, SkyModel::Perez { .. }) {
+                    assert_eq!(g.to_bits(), want.to_bits(), "{w}");
+                }
             }
         }
+    }
+
+    /// The vectorised exp against libm: relative difference below 10⁻¹⁵ over the whole
+    /// range it takes and, densely, over the Perez indicatrix's arguments (|d χ| ≲ 40);
+    /// libm's own result outside its range, and for a NaN.
+    #[test]
+    fn the_vectorised_exp_is_libm_within_1e_15() {
+        for (lo, hi) in [(-EXP_RANGE, EXP_RANGE), (-40.0, 40.0), (-1.0, 1.0)] {
+            let n = 1_000_000;
+            let xs: Vec<f64> = (0..=n)
+                .map(|i| lo + (hi - lo) * i as f64 / n as f64)
+                .collect();
+            let mut got = xs.clone();
+            exp_in_place(&mut got);
+            let worst = xs
+                .iter()
+                .zip(&got)
+                .map(|(x, g)| ((g - x.exp()) / x.exp()).abs())
+                .fold(0.0f64, f64::max);
+            assert!(worst < 1e-15, "[{lo}, {hi}]: {worst:e}");
+        }
+        let mut v = [0.0, -1e-300, 1.0, 800.0];
+        exp_in_place(&mut v);
+        assert_eq!(v, [1.0, 1.0, 1.0f64.exp(), 800.0f64.exp()]);
+        let mut nan = [f64::NAN, 0.5];
+        exp_in_place(&mut nan);
+        assert!(nan[0].is_nan() && nan[1] == 0.5f64.exp());
     }
 
     #[test]

@@ -491,7 +491,7 @@ fn exp_poly(x: f64) -> f64 {
     // 1.5 · 2⁵²: adding it rounds to an integer, held in the low bits of the sum.
     const SHIFT: f64 = 6_755_399_441_055_744.0;
     // ln 2 = LN2_HI + LN2_LO, LN2_HI with its low 21 bits zero (k · LN2_HI exact).
-    const LN2_HI: f64 = 6.931_471_803_691_238_2e-1;
+    const LN2_HI: f64 = f64::from_bits(0x3fe6_2e42_fee0_0000);
     const LN2_LO: f64 = 1.908_214_929_270_587_7e-10;
     let t = x * std::f64::consts::LOG2_E + SHIFT;
     let k = t - SHIFT;

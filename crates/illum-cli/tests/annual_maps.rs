@@ -1,9 +1,11 @@
 //! The annual DA/UDI/ASE maps of `illum annual --out`: the room's walls and openings drawn
-//! as on the calc plans, colour scales fixed (DA and UDI 0–100 %, ASE 0 to the occupied
-//! hours) instead of auto-ranged, and a legend entry for the excluded cells.
+//! as on the calc plans, the scene's glazing (`tau`) too, colour scales fixed (DA and UDI
+//! 0–100 %, ASE 0 to the occupied hours) instead of auto-ranged, the ASE limit (250 h)
+//! marked, excluded cells hatched grey with a legend entry; `hours.csv`'s units.
 
 mod common;
 use common::*;
+use illum_plot::contour::EXCLUDED_PATTERN;
 use illum_plot::rooms::{OPENING_COLOUR, WALL_COLOUR};
 use std::path::{Path, PathBuf};
 
@@ -30,10 +32,27 @@ fn read(p: PathBuf) -> String {
 fn the_example_maps_have_fixed_scales() {
     let out = tmpdir("example").join("out");
     annual_out(&repo("examples/annual.toml"), &out);
+    the_ase_map_marks_the_limit_of_250_hours(&out);
+    hours_csv_names_its_units(&out);
     for m in ["da", "udi", "ase"] {
         let svg = read(out.join(format!("workplane_{m}.svg")));
         assert!(svg.contains("white outlines: surfaces"), "{m}");
-        assert!(!svg.contains("white cells"), "{m}: nothing is excluded");
+        assert!(
+            !svg.contains("hatched grey cells"),
+            "{m}: nothing is excluded"
+        );
+        assert!(!svg.contains(EXCLUDED_PATTERN), "{m}: nothing is excluded");
+        // The window (a `[[surface]]` with `tau` in the south wall) seen edge-on: a blue bar
+        // with the white centre line of a pane, named in the legend.
+        assert!(
+            svg.contains(&format!("stroke=\"{OPENING_COLOUR}\" stroke-width=\"9\""))
+                && svg.contains("stroke=\"#ffffff\" stroke-width=\"2\""),
+            "{m}: no window"
+        );
+        assert!(
+            svg.contains("glazing (surfaces with tau): blue with a white centre line"),
+            "{m}"
+        );
         // The title names the thresholds (the example's defaults).
         let title = match m {
             "da" => "workplane — daylight autonomy DA300, mean",
@@ -89,10 +108,19 @@ tau = 0.7
     for m in ["da", "udi", "ase"] {
         let svg = read(out.join(format!("wp_{m}.svg")));
         assert!(
-            svg.contains("white cells: excluded sensors (inside solids or off the floor)"),
+            svg.contains("hatched grey cells: excluded sensors (inside solids or off the floor)"),
             "{m}"
         );
         assert!(svg.contains(">excluded</text>"), "{m}: no swatch label");
+        // The cells and the swatch share the hatch: its pattern, and more than one use.
+        assert!(
+            svg.contains(&format!("<pattern id=\"{EXCLUDED_PATTERN}\"")),
+            "{m}"
+        );
+        let uses = svg
+            .matches(&format!("fill=\"url(#{EXCLUDED_PATTERN})\""))
+            .count();
+        assert!(uses >= 2, "{m}: {uses} uses of the hatch");
         assert!(
             svg.contains(&format!("stroke=\"{WALL_COLOUR}\"")),
             "{m}: no walls"
@@ -102,4 +130,108 @@ tau = 0.7
             "{m}: no window"
         );
     }
+}
+
+/// Sensors over the ASE limit, from a grid's CSV (`ase_hours`, kept sensors only).
+fn over_limit(csv: &str, limit: f64) -> usize {
+    csv.lines()
+        .skip(2)
+        .filter(|l| {
+            let c: Vec<&str> = l.split(',').collect();
+            c[12] == "0" && c[9].parse::<f64>().unwrap() > limit
+        })
+        .count()
+}
+
+/// The ASE map marks the 250 h limit: a dashed isoline at it, a dot on every sensor over it
+/// (as many as the CSV has over 250 h: those ASE counts), a "250 h" tick on the colour
+/// bar, and a note saying what they mean. The DA map has none of it. (Run on the example's
+/// `--out` by `the_example_maps_have_fixed_scales`.)
+fn the_ase_map_marks_the_limit_of_250_hours(out: &Path) {
+    let svg = read(out.join("workplane_ase.svg"));
+    let over = over_limit(&read(out.join("workplane_annual.csv")), 250.0);
+    assert!(over > 0 && over < 96, "{over}");
+    // Dots: black circles ringed white, one per sensor over the limit.
+    let dots = svg.matches("fill=\"#000000\" stroke=\"#ffffff\"").count();
+    assert_eq!(dots, over);
+    let note = format!(
+        "black dashed line: 250 h, ASE's limit; black dots: the {over} of 96 sensors with more than 250 h (those ASE counts)"
+    );
+    assert!(svg.contains(&note), "no note '{note}'");
+    assert!(svg.contains(">250 h</text>"), "no tick on the colour bar");
+    // The isoline: black, dashed 9 5, over a white halo.
+    assert!(
+        svg.contains("stroke=\"#000000\" stroke-width=\"2.2\" stroke-linejoin=\"round\" stroke-dasharray=\"9 5\""),
+        "no isoline at 250 h"
+    );
+    let da = read(out.join("workplane_da.svg"));
+    assert!(!da.contains(">250 h</text>") && !da.contains("ASE's limit"));
+}
+
+/// A room whose skylight has no `tau` but holds a glazed `[[box]]` (the glass as a solid):
+/// the skylight is drawn glazed (solid outline, not the dashed one of an opening without
+/// glass), the glass named in the legend; the same room without the box keeps the dashed
+/// outline. A cabinet (`[[box]]`) on the floor excludes sensors: hatched.
+#[test]
+fn a_skylight_glazed_by_a_box_is_drawn_as_glazing() {
+    let d = tmpdir("skybox");
+    let room = r#"[scene]
+name = "skylight"
+[calc]
+max_patch_area = 1.0
+[[room]]
+name = "r"
+floor = [[0,0],[6,0],[6,6],[0,6]]
+height = 3.0
+reflectance = { floor = 0.2, walls = 0.5, ceiling = 0.7 }
+workplane = { name = "wp", height = 0.85, border = 0.5, spacing = 1.0 }
+[[room.opening]]
+wall = "ceiling"
+x = 1.0
+y = 3.5
+width = 1.0
+length = 1.0
+[[box]]
+name = "cabinet"
+min = [4.0, 0.5, 0.0]
+max = [5.5, 1.5, 1.2]
+reflectance = 0.3
+"#;
+    let glass = "[[box]]\nname = \"skylight glass\"\nmin = [1.0, 3.5, 2.99]\nmax = [2.0, 4.5, 3.01]\ntau = 0.6\n";
+    for (tag, text) in [
+        ("bare", room.to_string()),
+        ("glazed", format!("{room}{glass}")),
+    ] {
+        let scene = d.join(format!("{tag}.toml"));
+        std::fs::write(&scene, text).unwrap();
+        let out = d.join(tag);
+        annual_out(scene.to_str().unwrap(), &out);
+        let svg = read(out.join("wp_da.svg"));
+        let dashed = svg.contains(&format!("stroke=\"{OPENING_COLOUR}\" stroke-width=\"3\" stroke-linejoin=\"round\" stroke-dasharray=\"7 4\""));
+        let solid = svg.contains(&format!(
+            "stroke=\"{OPENING_COLOUR}\" stroke-width=\"3\" stroke-linejoin=\"round\"/>"
+        ));
+        let named = svg.contains("glazing (surfaces with tau): solid blue outlines");
+        if tag == "bare" {
+            assert!(
+                dashed && !solid && !named,
+                "{tag}: {dashed} {solid} {named}"
+            );
+        } else {
+            assert!(!dashed && solid && named, "{tag}: {dashed} {solid} {named}");
+        }
+        assert!(
+            svg.contains(&format!("fill=\"url(#{EXCLUDED_PATTERN})\"")),
+            "{tag}: no hatch"
+        );
+    }
+}
+
+/// `hours.csv` names the unit of the weather's columns (lx in a photometric scene).
+fn hours_csv_names_its_units(out: &Path) {
+    let t = read(out.join("hours.csv"));
+    assert_eq!(
+        t.lines().next().unwrap(),
+        "column,month,day,hour,mid_unix_s,occupied,sun_elevation_deg,direct_normal_lx,diffuse_horizontal_lx"
+    );
 }

@@ -263,7 +263,8 @@ fn scale_bar(svg: &mut Svg, l: &Layout) -> f64 {
 
 /// The legend lines under a plan, from `y` down.
 fn notes(svg: &mut Svg, l: &Layout, y: f64, lines: &[String]) {
-    for (k, t) in lines.iter().filter(|t| !t.is_empty()).enumerate() {
+    let lines = lines.iter().flat_map(|t| t.split('\n'));
+    for (k, t) in lines.filter(|t| !t.is_empty()).enumerate() {
         svg.text(
             l.left,
             y + 19.0 * k as f64,
@@ -585,9 +586,33 @@ pub struct FixedScale<'a> {
     /// The note line stating the scale ("colour scale fixed at 0–100 %").
     pub note: &'a str,
     /// What the masked cells are, for the note line under the plan; when some cell is
-    /// masked, a white swatch labelled "excluded" is drawn under the colour bar too.
+    /// masked, they are drawn grey and hatched ([`EXCLUDED_PATTERN`]), unlike the white
+    /// outside the grid, and a swatch of that hatch labelled "excluded" is drawn under the
+    /// colour bar.
     pub excluded: &'a str,
+    /// A threshold marked on the map (the ASE map's 250 h), or none.
+    pub mark: Option<Mark<'a>>,
 }
+
+/// A threshold marked on a fixed-scale map: its isoline (black, dashed, on a white halo,
+/// on the smooth interpolant as the isolux plans' lines), a black dot on every kept cell
+/// whose value is above it, and a dashed tick across the colour bar labelled `label`.
+#[derive(Clone, Copy, Debug)]
+pub struct Mark<'a> {
+    /// The threshold, in the values' unit.
+    pub level: f64,
+    /// The colour bar's label of the threshold ("250 h").
+    pub label: &'a str,
+    /// The note line under the plan saying what the line and the dots mean.
+    pub note: &'a str,
+}
+
+/// The id of the hatch pattern of excluded cells on the fixed-scale maps (and of their
+/// legend swatch).
+pub const EXCLUDED_PATTERN: &str = "excluded-hatch";
+
+/// The grey under the hatch of excluded cells (the raster's colour for them).
+const EXCLUDED_GREY: [u8; 3] = [214, 214, 214];
 
 /// [`false_colour_svg`] with the colour scale fixed ([`FixedScale`]) and no light markers.
 pub fn false_colour_fixed_svg(
@@ -623,9 +648,10 @@ fn false_colour_with(
     let width = 900.0;
     let mut l = plan_layout(f, width - 90.0);
     let any_masked = (0..f.values.len()).any(|k| f.masked(k));
-    if fixed.is_some() {
-        // Room for the scale's note and the excluded cells' line.
-        l.height += 38.0;
+    if let Some(s) = fixed {
+        // Room for the scale's note, the excluded cells' line, the mark's and the glazing's.
+        let glazing = crate::rooms::legend(f.rooms, f.tasks).matches('\n').count();
+        l.height += 38.0 + 19.0 * (glazing + usize::from(s.mark.is_some())) as f64;
     }
     let mut svg = Svg::new(width, l.height);
     let hi = f.kept().fold(0.0, f64::max);
@@ -638,7 +664,8 @@ fn false_colour_with(
     for j in (0..f.n2).rev() {
         for i in 0..f.n1 {
             if f.masked(j * f.n1 + i) {
-                rgb.extend_from_slice(&[255, 255, 255]);
+                let hatched = fixed.is_some();
+                rgb.extend_from_slice(if hatched { &EXCLUDED_GREY } else { &[255; 3] });
             } else {
                 rgb.extend_from_slice(&viridis(f.at(i, j) / top_value));
             }
@@ -651,6 +678,12 @@ fn false_colour_with(
     svg.png_image(l.x(0.0), l.y(f.len2), gw, gh, &png);
     plan_axes(&mut svg, f, &l);
     clip_to(&mut svg, "false-colour", &l);
+    if fixed.is_some() && any_masked {
+        hatch_masked(&mut svg, f, &l);
+    }
+    if let Some(m) = fixed.and_then(|s| s.mark.as_ref()) {
+        draw_mark(&mut svg, f, &l, m);
+    }
     overlay(
         &mut svg,
         f,
@@ -663,6 +696,9 @@ fn false_colour_with(
     svg.rect(l.left, l.top, l.plot_w, l.plot_h, "none", Some("#333"), 1.0);
     let lx = l.left + l.plot_w + 30.0;
     colour_legend(&mut svg, lx, l.top, l.plot_h, &ticks, top_value, unit);
+    if let Some(m) = fixed.and_then(|s| s.mark.as_ref()) {
+        mark_on_legend(&mut svg, (lx, l.top, l.plot_h), &ticks, top_value, m);
+    }
     let by = scale_bar(&mut svg, &l);
     let surfaces = if outlines.is_empty() {
         ""
@@ -681,20 +717,114 @@ fn false_colour_with(
         crate::rooms::legend(f.rooms, f.tasks),
     ];
     if let Some(s) = fixed {
+        if let Some(m) = &s.mark {
+            lines.push(m.note.to_string());
+        }
         lines.push(s.note.to_string());
         if any_masked {
             excluded_swatch(&mut svg, lx, l.top + l.plot_h + 14.0);
-            lines.push(format!("white cells: {}", s.excluded));
+            lines.push(format!("hatched grey cells: {}", s.excluded));
         }
     }
     notes(&mut svg, &l, by, &lines);
     Ok(svg.finish())
 }
 
-/// The legend entry of masked cells: a white swatch with a border at (`x`, `y`), px, and
-/// "excluded" beside it (the note line below the plan says what they are).
+/// The hatch of excluded cells: grey with darker diagonal lines, `id` [`EXCLUDED_PATTERN`].
+fn hatch_pattern() -> String {
+    let [r, g, b] = EXCLUDED_GREY;
+    format!(
+        r##"<defs><pattern id="{EXCLUDED_PATTERN}" width="7" height="7" patternUnits="userSpaceOnUse" patternTransform="rotate(45)"><rect width="7" height="7" fill="rgb({r},{g},{b})"/><line x1="0" y1="0" x2="0" y2="7" stroke="#8a8a8a" stroke-width="2.4"/></pattern></defs>"##
+    )
+}
+
+/// The masked cells of `f` hatched (one rectangle per run of them along a row; drawn over
+/// the raster, whose masked cells are the pattern's grey).
+fn hatch_masked(svg: &mut Svg, f: &Field, l: &Layout) {
+    svg.raw(&hatch_pattern());
+    let (du, dv) = (f.len1 / f.n1 as f64, f.len2 / f.n2 as f64);
+    for j in 0..f.n2 {
+        let mut i = 0;
+        while i < f.n1 {
+            let start = i;
+            while i < f.n1 && f.masked(j * f.n1 + i) {
+                i += 1;
+            }
+            if i == start {
+                i += 1;
+                continue;
+            }
+            let (x0, x1) = (l.x(start as f64 * du), l.x(i as f64 * du));
+            let (y0, y1) = (l.y((j + 1) as f64 * dv), l.y(j as f64 * dv));
+            svg.raw(&format!(
+                r#"<rect x="{x0:.2}" y="{y0:.2}" width="{:.2}" height="{:.2}" fill="url(#{EXCLUDED_PATTERN})"/>"#,
+                x1 - x0,
+                y1 - y0
+            ));
+        }
+    }
+}
+
+/// A [`Mark`] on the plan: its isoline over the kept cells, and a dot on each kept cell
+/// above it.
+fn draw_mark(svg: &mut Svg, f: &Field, l: &Layout, m: &Mark) {
+    for line in march(&f.lattice(), m.level)
+        .into_iter()
+        .flat_map(|x| f.unmasked_runs(x))
+    {
+        let pts: Vec<(f64, f64)> = line.iter().map(|&(u, v)| (l.x(u), l.y(v))).collect();
+        crate::rooms::haloed(svg, &pts, false, "#000000", 2.2, "9 5");
+    }
+    let (du, dv) = (f.len1 / f.n1 as f64, f.len2 / f.n2 as f64);
+    let r = (0.14 * du.min(dv) * l.scale).clamp(1.5, 4.5);
+    for j in 0..f.n2 {
+        for i in 0..f.n1 {
+            if !f.masked(j * f.n1 + i) && f.at(i, j) > m.level {
+                let (x, y) = (l.x((i as f64 + 0.5) * du), l.y((j as f64 + 0.5) * dv));
+                svg.circle(x, y, r, "#000000", Some("#ffffff"), 1.2);
+            }
+        }
+    }
+}
+
+/// A [`Mark`] on the colour bar at (`lx`, `top`) of height `h`: a dashed tick across it and
+/// its label at the right, moved off the nearest tick label when they would overlap.
+fn mark_on_legend(
+    svg: &mut Svg,
+    (lx, top, h): (f64, f64, f64),
+    ticks: &[f64],
+    top_value: f64,
+    m: &Mark,
+) {
+    let y_of = |t: f64| top + h * (1.0 - t / top_value);
+    let yy = y_of(m.level);
+    crate::rooms::haloed(
+        svg,
+        &[(lx - 5.0, yy), (lx + 23.0, yy)],
+        false,
+        "#000000",
+        2.2,
+        "4 2",
+    );
+    let mut ly = yy + 5.0;
+    if let Some(near) = ticks
+        .iter()
+        .map(|&t| y_of(t) + 5.0)
+        .min_by(|a, b| (a - ly).abs().total_cmp(&(b - ly).abs()))
+    {
+        if (near - ly).abs() < 16.0 {
+            ly = if ly < near { near - 16.0 } else { near + 16.0 };
+        }
+    }
+    svg.text(lx + 25.0, ly, m.label, TICK_PX, Anchor::Start, "#000");
+}
+
+/// The legend entry of masked cells: a swatch of their hatch with a border at (`x`, `y`),
+/// px, and "excluded" beside it (the note line below the plan says what they are).
 fn excluded_swatch(svg: &mut Svg, x: f64, y: f64) {
-    svg.rect(x, y, 18.0, 14.0, "#ffffff", Some("#333"), 1.0);
+    svg.raw(&format!(
+        r##"<rect x="{x:.2}" y="{y:.2}" width="18" height="14" fill="url(#{EXCLUDED_PATTERN})" stroke="#333" stroke-width="1"/>"##
+    ));
     svg.text(
         x + 25.0,
         y + 12.0,
@@ -836,6 +966,47 @@ mod tests {
         for &(u, w) in l {
             assert!((u * u + w - 5.0).abs() < 0.3, "{u} {w}");
         }
+    }
+
+    /// A fixed-scale map with a mark: a dot on each kept cell above the level (not on the
+    /// masked one above it), the level's isoline dashed, its colour-bar label and note; the
+    /// masked cell hatched with the pattern of the swatch. Without a mark or mask, none.
+    #[test]
+    fn a_mark_dots_the_cells_above_it_and_masked_cells_are_hatched() {
+        // 4 × 1 cells: 100, 300, 500, 700 h; the last masked.
+        let v = [100.0, 300.0, 500.0, 700.0];
+        let mask = [false, false, false, true];
+        let mut f = Field::new(4, 1, 4.0, 1.0, &v);
+        f.mask = Some(&mask);
+        let mark = Mark {
+            level: 250.0,
+            label: "250 h",
+            note: "what the mark means",
+        };
+        let scale = FixedScale {
+            top: 1000.0,
+            note: "fixed",
+            excluded: "excluded ones",
+            mark: Some(mark),
+        };
+        let svg = false_colour_fixed_svg(&f, "t", "h", &[], &scale).unwrap();
+        assert_eq!(
+            svg.matches("fill=\"#000000\" stroke=\"#ffffff\"").count(),
+            2
+        );
+        assert!(svg.contains("stroke-dasharray=\"9 5\""));
+        assert!(svg.contains(">250 h</text>") && svg.contains(">what the mark means</text>"));
+        assert!(svg.contains(&format!("<pattern id=\"{EXCLUDED_PATTERN}\"")));
+        let hatch = format!("fill=\"url(#{EXCLUDED_PATTERN})\"");
+        assert_eq!(svg.matches(&hatch).count(), 2, "the cell and the swatch");
+        assert!(svg.contains("hatched grey cells: excluded ones"));
+        f.mask = None;
+        let plain = FixedScale {
+            mark: None,
+            ..scale
+        };
+        let svg = false_colour_fixed_svg(&f, "t", "h", &[], &plain).unwrap();
+        assert!(!svg.contains(EXCLUDED_PATTERN) && !svg.contains("9 5") && !svg.contains("250 h"));
     }
 
     /// A long, narrow grid (0.1 × 1000 m) gets a picture of bounded height: its PNG

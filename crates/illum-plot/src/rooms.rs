@@ -11,10 +11,12 @@ pub const TASK_COLOUR: &str = "#c2185b";
 /// The colour of a room's floor outline (its walls seen from above).
 pub const WALL_COLOUR: &str = "#222222";
 
-/// A room on a plan: its floor outline and openings, (u, v) in m.
+/// A room on a plan: its floor outline and openings, (u, v) in m. One without a floor
+/// (fewer than three corners) is the scene's glazing outside rooms (`[[surface]]`s and
+/// solids with `tau`): its openings are drawn as a room's, and named "glazing" in the legend.
 #[derive(Clone, Debug, Default, PartialEq)]
 pub struct PlanRoom {
-    /// The floor's corners (u, v), m.
+    /// The floor's corners (u, v), m; empty for glazing outside rooms.
     pub floor: Vec<(f64, f64)>,
     /// The openings: two points for a wall opening (its ends along the wall), more for a
     /// skylight's outline; (u, v) in m, with whether a pane fills it.
@@ -36,7 +38,14 @@ pub struct PlanTask {
 
 /// A polygon (closed) or polyline through `pts` (px) with a dash pattern (`dash` empty:
 /// solid) over a white halo, so that it reads on any colour.
-fn haloed(svg: &mut Svg, pts: &[(f64, f64)], closed: bool, colour: &str, width: f64, dash: &str) {
+pub(crate) fn haloed(
+    svg: &mut Svg,
+    pts: &[(f64, f64)],
+    closed: bool,
+    colour: &str,
+    width: f64,
+    dash: &str,
+) {
     if pts.len() < 2 {
         return;
     }
@@ -134,13 +143,16 @@ pub(crate) fn draw(
     }
 }
 
-/// The legend's words for what `rooms` and `tasks` put on a plan (empty: nothing).
+/// The legend's words for what `rooms` and `tasks` put on a plan (empty: nothing); the
+/// glazing outside rooms on a line of its own, after a '\n'.
 pub(crate) fn legend(rooms: &[PlanRoom], tasks: &[PlanTask]) -> String {
     let mut parts = Vec::new();
-    if !rooms.is_empty() {
+    let (walled, glazing): (Vec<&PlanRoom>, Vec<&PlanRoom>) =
+        rooms.iter().partition(|r| r.floor.len() >= 3);
+    if !walled.is_empty() {
         parts.push("black: the room's walls".to_string());
     }
-    let openings: Vec<&(Vec<(f64, f64)>, bool)> = rooms.iter().flat_map(|r| &r.openings).collect();
+    let openings: Vec<&(Vec<(f64, f64)>, bool)> = walled.iter().flat_map(|r| &r.openings).collect();
     if !openings.is_empty() {
         let mut kinds = Vec::new();
         if openings.iter().any(|o| o.0.len() == 2 && o.1) {
@@ -156,6 +168,20 @@ pub(crate) fn legend(rooms: &[PlanRoom], tasks: &[PlanTask]) -> String {
         };
         parts.push(format!("blue: openings{kinds}"));
     }
+    let panes: Vec<&(Vec<(f64, f64)>, bool)> = glazing.iter().flat_map(|r| &r.openings).collect();
+    if !panes.is_empty() {
+        let edge_on = panes.iter().any(|o| o.0.len() == 2);
+        let flat = panes.iter().any(|o| o.0.len() > 2);
+        let how = match (edge_on, flat) {
+            (true, true) => {
+                "blue with a white centre line: seen edge-on; solid blue outlines: from above"
+            }
+            (true, false) => "blue with a white centre line",
+            _ => "solid blue outlines",
+        };
+        // On a line of its own (the notes split lines at '\n').
+        parts.push(format!("\nglazing (surfaces with tau): {how}"));
+    }
     if !tasks.is_empty() {
         let bands = tasks.iter().any(|t| !t.surrounding.is_empty());
         parts.push(if bands {
@@ -164,7 +190,7 @@ pub(crate) fn legend(rooms: &[PlanRoom], tasks: &[PlanTask]) -> String {
             "pink: task areas".into()
         });
     }
-    parts.join("; ")
+    parts.join("; ").replace("; \n", "\n")
 }
 
 /// The box (u0, v0, u1, v1), m, around `rooms`' floors and the rectangle [0, len1] ×
@@ -172,7 +198,16 @@ pub(crate) fn legend(rooms: &[PlanRoom], tasks: &[PlanTask]) -> String {
 /// and openings on its edge show whole.
 pub(crate) fn view(rooms: &[PlanRoom], len1: f64, len2: f64) -> [f64; 4] {
     let mut b = [0.0, 0.0, len1, len2];
-    let floor = rooms.iter().flat_map(|r| r.floor.iter());
+    // The floors, and the glazing outside rooms (a window on the grid's edge shows whole).
+    let floor = rooms.iter().flat_map(|r| {
+        let glazing = r.floor.len() < 3;
+        r.floor.iter().chain(
+            r.openings
+                .iter()
+                .filter(move |_| glazing)
+                .flat_map(|o| o.0.iter()),
+        )
+    });
     let mut any = false;
     for &(u, v) in floor {
         any = true;

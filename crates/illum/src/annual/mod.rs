@@ -59,7 +59,7 @@ pub use hours::Hour;
 pub use metrics::{
     En17037Level, GridMetrics, HourlyMatrix, MetricsError, Options, SensorMetrics, UdiPercent,
 };
-pub use options::{AnnualOptions, EfficacySource, Shading};
+pub use options::{AnnualOptions, EfficacySource, Shading, SUN_RINGS_COSTLY};
 pub use results::{
     en17037_daylight_hours, run, AnnualResults, Discretisation, GridResults, PointResults,
     WeatherSummary,

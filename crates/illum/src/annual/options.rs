@@ -83,3 +83,35 @@ impl Default for AnnualOptions {
         }
     }
 }
+
+/// Above this many rings `indirect_sun_rings` is costly for what it buys (a warning): its
+/// grid then has more than 4 × 30² + 1 = 3601 nodes, and every node kept is one more
+/// radiosity solution and one more coefficient per sensor. Measured on examples/annual.toml
+/// (release, 96 sensors, Golden TMY3): 10 rings keep 260 nodes, 0.83 CPU-s, 75 MB; 30 rings
+/// 1600 nodes, 1.5 CPU-s, 132 MB; 90 rings 12 100 nodes, 7.1 CPU-s, 635 MB, for a mean
+/// illuminance within 0.1 % of 10 rings'.
+pub const SUN_RINGS_COSTLY: usize = 30;
+
+impl AnnualOptions {
+    /// The warning for an `indirect_sun_rings` grid that is probably a mistake, without its
+    /// place (the scene adds file and line), or `None`: coarser than `indirect_sky` (the
+    /// grid the interreflected sun has without the key; measured on examples/annual.toml:
+    /// 1 ring takes the sDA from 47.9 to 41.7 % and the mean illuminance 4.8 % down, 3 rings
+    /// 1.5 % down), or finer than [`SUN_RINGS_COSTLY`].
+    pub fn sun_rings_warning(&self) -> Option<String> {
+        let n = self.indirect_sun?.rings;
+        let sky = self.indirect_sky.rings;
+        if n < sky {
+            Some(format!(
+                "{n} rings are coarser than the {sky} of indirect_sky_rings, which the interreflected sun uses without this key: the sun's interreflected light is less accurate (on examples/annual.toml 1 ring lowers the sDA from 47.9 to 41.7 %); use at least {sky}, or leave the key out"
+            ))
+        } else if n > SUN_RINGS_COSTLY {
+            Some(format!(
+                "{n} rings ({} nodes before the sun's band is kept) are costly: every node is one more radiosity solution and one more coefficient per sensor (on examples/annual.toml 90 rings took 7.1 CPU-s and 635 MB against 0.8 CPU-s and 75 MB at 10, for a mean illuminance within 0.1 %); more than {SUN_RINGS_COSTLY} rings are rarely worth it",
+                4 * n * n + 1
+            ))
+        } else {
+            None
+        }
+    }
+}

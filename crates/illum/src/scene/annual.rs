@@ -121,8 +121,12 @@ fn rings(tb: &Table, key: &str, default: SkyGrid) -> Result<SkyGrid, SceneError>
     }
 }
 
-/// Parses `[annual]`.
-pub(super) fn parse_annual(tb: &Table) -> Result<AnnualOptions, SceneError> {
+/// Parses `[annual]`; a probable mistake in it is a warning in `warnings`, with its file,
+/// line and key.
+pub(super) fn parse_annual(
+    tb: &Table,
+    warnings: &mut Vec<String>,
+) -> Result<AnnualOptions, SceneError> {
     let keys: Vec<&str> = ANNUAL_KEYS.iter().map(|k| k.name).collect();
     tb.check_allowed(&keys, "[annual]")?;
     let mut o = AnnualOptions::default();
@@ -192,6 +196,10 @@ pub(super) fn parse_annual(tb: &Table) -> Result<AnnualOptions, SceneError> {
     o.indirect_sky = rings(tb, "indirect_sky_rings", o.indirect_sky)?;
     if tb.has("indirect_sun_rings") {
         o.indirect_sun = Some(rings(tb, "indirect_sun_rings", o.indirect_sky)?);
+        if let Some(w) = o.sun_rings_warning() {
+            let key = "indirect_sun_rings";
+            warnings.push(tb.err_at(tb.line_of_key(key), key, w).to_string());
+        }
     }
     o.efficacy = match tb.str_opt("efficacy")?.as_deref() {
         None | Some("perez") => EfficacySource::Perez1990,

@@ -336,6 +336,8 @@ struct TopLevel<'a, 'i> {
     scale: f64,
     calc: CalcOptions,
     annual: Option<crate::annual::AnnualOptions>,
+    /// The `[annual]` table's warnings (file, line and key in each).
+    annual_warnings: Vec<String>,
     calc_table: Option<(&'a DeTable<'i>, usize)>,
     viewpoints: Vec<(&'a DeTable<'i>, usize)>,
     patch_area_given: bool,
@@ -354,7 +356,7 @@ pub fn parse(text: &str, path: &Path, base_dir: &Path) -> Result<Scene, SceneErr
     let src = Source::new(text, path);
     let root = DeTable::parse(text).map_err(|e| toml_error(&src, &e))?;
     let top = top_level(root.get_ref(), &src)?;
-    let mut warnings = Vec::new();
+    let mut warnings = top.annual_warnings.clone();
     let parsed = lights::parse_lights(
         &top.lights,
         &top.arrays,
@@ -676,6 +678,7 @@ fn top_level<'a, 'i>(root: &'a DeTable<'i>, src: &Source) -> Result<TopLevel<'a,
         scale: 1.0,
         calc: CalcOptions::default(),
         annual: None,
+        annual_warnings: Vec::new(),
         calc_table: None,
         viewpoints: Vec::new(),
         patch_area_given: false,
@@ -717,7 +720,10 @@ fn top_level<'a, 'i>(root: &'a DeTable<'i>, src: &Source) -> Result<TopLevel<'a,
                     top.calc_table = Some((t, v.span().start));
                 }
             }
-            "annual" => top.annual = Some(annual::parse_annual(&table("annual")?)?),
+            "annual" => {
+                let tb = table("annual")?;
+                top.annual = Some(annual::parse_annual(&tb, &mut top.annual_warnings)?);
+            }
             "viewpoint" => top.viewpoints = array_of_tables(v, "viewpoint", line, src)?,
             "light" => top.lights = array_of_tables(v, "light", line, src)?,
             "array" => top.arrays = array_of_tables(v, "array", line, src)?,

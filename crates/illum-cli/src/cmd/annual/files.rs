@@ -11,7 +11,7 @@ use crate::output::{self, Streamed};
 use illum::annual::{AnnualPrepared, AnnualResults, Hourly, SensorMetrics};
 use illum::scene::Scene;
 use illum::units::format_number;
-use illum_plot::contour::{false_colour_fixed_svg, FixedScale};
+use illum_plot::contour::{false_colour_fixed_svg, FixedScale, Mark};
 use illum_plot::{encode, ImageFormat};
 use std::collections::HashSet;
 use std::path::Path;
@@ -66,6 +66,18 @@ fn map_title(suffix: &str, what: &str, o: &illum::annual::Options, unit: &str) -
         ),
         _ => what.to_string(),
     }
+}
+
+/// The ASE map's mark of the `ase_hours` limit: its colour-bar label and its note, which
+/// counts the `kept` sensors above it (those ASE counts).
+fn ase_mark(kept: &[f64], o: &illum::annual::Options) -> (String, String) {
+    let limit = fixed(o.ase_hours, 0);
+    let over = kept.iter().filter(|&&h| h > o.ase_hours).count();
+    let note = format!(
+        "black dashed line: {limit} h, ASE's limit; black dots: the {over} of {} sensors with more than {limit} h (those ASE counts)",
+        kept.len()
+    );
+    (format!("{limit} h"), note)
 }
 
 /// Each grid's and point's base file name (unique without case; not "hours" or "hourly").
@@ -148,9 +160,12 @@ fn csv(
     t
 }
 
-/// `hours.csv`: the matrices' columns.
-fn hours_csv(p: &AnnualPrepared) -> String {
-    let mut t = String::from("column,month,day,hour,mid_unix_s,occupied,sun_elevation_deg,direct_normal,diffuse_horizontal\n");
+/// `hours.csv`: the matrices' columns, the weather's direct normal and diffuse horizontal
+/// values named with their unit (`_lx`, or `_w_m2` in a radiometric scene, as the sky
+/// light's keys).
+fn hours_csv(p: &AnnualPrepared, unit: &str) -> String {
+    let u = if unit == "lx" { "lx" } else { "w_m2" };
+    let mut t = format!("column,month,day,hour,mid_unix_s,occupied,sun_elevation_deg,direct_normal_{u},diffuse_horizontal_{u}\n");
     for (k, h) in p.hours().iter().enumerate() {
         t.push_str(&format!(
             "{k},{},{},{},{},{},{},{},{}\n",
@@ -232,7 +247,7 @@ pub fn write_out(
     inputs: &[&Path],
 ) -> CliResult {
     let mut files: Vec<(String, Vec<u8>)> = vec![("results.json".into(), json.as_bytes().to_vec())];
-    files.push(("hours.csv".into(), hours_csv(p).into_bytes()));
+    files.push(("hours.csv".into(), hours_csv(p, results.unit).into_bytes()));
     let bases = base_names(scene);
     let unit = results.unit;
     let per_group = results
@@ -277,14 +292,21 @@ pub fn write_out(
                 } else {
                     group.excluded.clone()
                 };
-                let o = oriented(g, values, Vec::new(), outlines(scene, g))
+                let mark = (suffix == "ase").then(|| ase_mark(shown, &results.options.metrics));
+                let mut o = oriented(g, values, Vec::new(), outlines(scene, g))
                     .masked(g, mask)
                     .with_rooms(scene, g);
+                super::glazing::add(&mut o, scene, g);
                 let (top, note) = map_scale(u, results.weather.occupied_hours);
                 let scale = FixedScale {
                     top,
                     note: &note,
                     excluded: EXCLUDED,
+                    mark: mark.as_ref().map(|(label, note)| Mark {
+                        level: results.options.metrics.ase_hours,
+                        label,
+                        note,
+                    }),
                 };
                 let svg = false_colour_fixed_svg(&o.field(), &title, u, &o.outlines, &scale)
                     .map_err(CliError::input)?;

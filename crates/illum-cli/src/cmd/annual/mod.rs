@@ -3,6 +3,7 @@
 //! and point, and writes the files (`files.rs`).
 
 mod files;
+mod glazing;
 mod npy;
 mod summary;
 

@@ -479,6 +479,14 @@ impl Oriented {
         self
     }
 
+    /// Points in grid `g`'s (u, v), m, as the picture shows them (turned with the grid).
+    pub fn turn(&self, p: Vec<(f64, f64)>) -> Vec<(f64, f64)> {
+        match self.turned {
+            Some(len1) => p.into_iter().map(|(u, v)| (v, len1 - u)).collect(),
+            None => p,
+        }
+    }
+
     /// With grid `g`'s excluded points `mask` (edge-1 index fastest) masked on the picture.
     pub fn masked(mut self, g: &CalcGrid, mask: Vec<bool>) -> Self {
         if !mask.iter().any(|m| *m) {

@@ -74,7 +74,7 @@ fn ase_mark(kept: &[f64], o: &illum::annual::Options) -> (String, String) {
     let limit = fixed(o.ase_hours, 0);
     let over = kept.iter().filter(|&&h| h > o.ase_hours).count();
     let note = format!(
-        "black dashed line: {limit} h, ASE's limit; black dots: the {over} of {} sensors with more than {limit} h (those ASE counts)",
+        "black dashed line: {limit} h, the ASE limit; black dots: the {over} of {} sensors with more than {limit} h (those ASE counts)",
         kept.len()
     );
     (format!("{limit} h"), note)

@@ -8,7 +8,8 @@ use illum::scene::parse;
 use std::path::Path;
 
 fn warnings(annual: &str) -> Vec<String> {
-    let text = format!("[scene]\nname = \"t\"\n[annual]\n{annual}\n");
+    let text =
+        format!("[scene]\nname = \"t\"\n[annual]\n{annual}\n[[point]]\nposition = [0, 0, 0]\n");
     let s = parse(&text, Path::new("t.toml"), Path::new(".")).unwrap_or_else(|e| panic!("{e}"));
     s.warnings
 }

@@ -194,21 +194,16 @@ pub(crate) fn legend(rooms: &[PlanRoom], tasks: &[PlanTask]) -> String {
 }
 
 /// The box (u0, v0, u1, v1), m, around `rooms`' floors and the rectangle [0, len1] ×
-/// [0, len2], with a margin (2 % of its larger side) when there are rooms, so that the walls
-/// and openings on its edge show whole.
+/// [0, len2], with a margin (2 % of its larger side) when there are rooms or glazing, so
+/// that the walls, openings and windows on its edge show whole.
 pub(crate) fn view(rooms: &[PlanRoom], len1: f64, len2: f64) -> [f64; 4] {
     let mut b = [0.0, 0.0, len1, len2];
-    // The floors, and the glazing outside rooms (a window on the grid's edge shows whole).
-    let floor = rooms.iter().flat_map(|r| {
-        let glazing = r.floor.len() < 3;
-        r.floor.iter().chain(
-            r.openings
-                .iter()
-                .filter(move |_| glazing)
-                .flat_map(|o| o.0.iter()),
-        )
-    });
-    let mut any = false;
+    let floor = rooms.iter().flat_map(|r| r.floor.iter());
+    // Glazing outside rooms adds the margin only (a window on the grid's edge shows whole;
+    // one far off does not shrink the grid).
+    let mut any = rooms
+        .iter()
+        .any(|r| r.floor.len() < 3 && !r.openings.is_empty());
     for &(u, v) in floor {
         any = true;
         b = [b[0].min(u), b[1].min(v), b[2].max(u), b[3].max(v)];

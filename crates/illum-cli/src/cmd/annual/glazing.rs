@@ -35,6 +35,9 @@ pub fn add(o: &mut Oriented, scene: &Scene, g: &CalcGrid) {
             continue;
         };
         let pane = o.turn(pane);
+        if !in_view(&pane, o.len) {
+            continue;
+        }
         // A room's own pane is drawn with its room; the glass of an opening without `tau`
         // glazes it, and is named in the legend as glazing.
         if opening_of(&mut o.rooms, &pane) != Some(true) {
@@ -47,6 +50,31 @@ pub fn add(o: &mut Oriented, scene: &Scene, g: &CalcGrid) {
             openings: extra,
         });
     }
+}
+
+/// Whether `pane` reaches the picture's grid `len` (m) grown by the plan's margin of 2 % of
+/// its larger side (what a plan with glazing shows): a pane farther off is not drawn, and
+/// does not enter the legend.
+fn in_view(pane: &[(f64, f64)], len: (f64, f64)) -> bool {
+    let m = 0.02 * len.0.max(len.1);
+    let (lo, hi) = bounds(pane);
+    lo.0 <= len.0 + m && hi.0 >= -m && lo.1 <= len.1 + m && hi.1 >= -m
+}
+
+/// The box ((u0, v0), (u1, v1)) around `pts`, m.
+fn bounds(pts: &[(f64, f64)]) -> ((f64, f64), (f64, f64)) {
+    pts.iter().fold(
+        (
+            (f64::INFINITY, f64::INFINITY),
+            (f64::NEG_INFINITY, f64::NEG_INFINITY),
+        ),
+        |(lo, hi), p| {
+            (
+                (lo.0.min(p.0), lo.1.min(p.1)),
+                (hi.0.max(p.0), hi.1.max(p.1)),
+            )
+        },
+    )
 }
 
 /// A pane's footprint on the grid's plane: its convex hull, or the hull's two farthest
@@ -93,18 +121,7 @@ fn opening_of(rooms: &mut [PlanRoom], pane: &[(f64, f64)]) -> Option<bool> {
         .flat_map(|r| r.openings.iter_mut())
         .filter(|o| (o.0.len() == 2) == (pane.len() == 2))
         .find(|o| {
-            let (lo, hi) = o.0.iter().fold(
-                (
-                    (f64::INFINITY, f64::INFINITY),
-                    (f64::NEG_INFINITY, f64::NEG_INFINITY),
-                ),
-                |(lo, hi), p| {
-                    (
-                        (lo.0.min(p.0), lo.1.min(p.1)),
-                        (hi.0.max(p.0), hi.1.max(p.1)),
-                    )
-                },
-            );
+            let (lo, hi) = bounds(&o.0);
             let m = IN_OPENING_M;
             c.0 > lo.0 - m && c.0 < hi.0 + m && c.1 > lo.1 - m && c.1 < hi.1 + m
         })?;
@@ -148,5 +165,15 @@ mod tests {
             opening_of(&mut rooms, &[(4.0, 4.0), (5.0, 4.0), (5.0, 5.0)]),
             None
         );
+    }
+
+    #[test]
+    fn a_pane_is_drawn_when_within_the_plans_margin() {
+        // A 4 × 6 m grid: margin 0.12 m.
+        let len = (4.0, 6.0);
+        assert!(in_view(&[(0.5, 0.0), (3.5, 0.0)], len));
+        assert!(in_view(&[(0.5, -0.1), (3.5, -0.1)], len));
+        assert!(!in_view(&[(0.5, -0.25), (3.5, -0.25)], len));
+        assert!(!in_view(&[(4.2, 1.0), (4.2, 2.0)], len));
     }
 }

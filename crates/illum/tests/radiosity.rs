@@ -561,3 +561,105 @@ fn fine_grids_interpolate_the_indirect_light_within_the_check_tolerance() {
         assert!(e < 2.5e-3 * mean && v < 2.5e-3 * mean, "{r:?}: {v} {e}");
     }
 }
+
+/// The review's case against a check floor set by the bright part of a grid: a room 8 × 4 m
+/// lit from one half (four downlights at x 1–3 m), the other half reached only through a
+/// full-height partition's 0.6 m gap (x 3.98–4.02 m, y 0–3.4 m), the whole floor at 0.8 m on a
+/// 5 cm grid. The interpolated indirect light in the dim half (x > 4.1 m) against the exact
+/// gather at every third point, relative to the local value: within 3 % at worst and 0.3 %
+/// on average (measured with the 0.5 % check: 1.49 % and 0.021 %, 1 801 of the 2 080 points
+/// exact; the dim half's mean is 3.0 lx against the grid's 36.5 lx, so a check floor of 1 %
+/// of the grid's mean, the withdrawn one, would allow 12 % of the local value there).
+#[test]
+fn a_dim_region_behind_a_partition_gap_is_interpolated_within_its_local_tolerance() {
+    use illum::calc::{prepare, Options};
+    use illum::illuminance::Receivers;
+    use illum::progress::Silent;
+    let text = r#"
+[scene]
+name = "partition gap"
+
+[[array]]
+name = "DL"
+file = "downlight.ies"
+corner = [1.0, 1.0, 2.8]
+count = [2, 2]
+spacing = [2.0, 2.0]
+
+[[room]]
+name = "room"
+floor = [[0.0, 0.0], [8.0, 0.0], [8.0, 4.0], [0.0, 4.0]]
+height = 2.8
+reflectance = { floor = 0.2, walls = 0.5, ceiling = 0.7 }
+
+[[box]]
+name = "partition"
+min = [3.98, 0.0, 0.0]
+max = [4.02, 3.4, 2.8]
+reflectance = 0.5
+
+[calc]
+interreflection = true
+max_patch_area = 0.25
+
+[[grid]]
+name = "floor"
+corner = [0.0, 0.0, 0.8]
+edge1 = [8.0, 0.0, 0.0]
+edge2 = [0.0, 4.0, 0.0]
+points = [160, 80]
+"#;
+    let scene =
+        illum::scene::parse(text, "gap.toml".as_ref(), "../../examples".as_ref()).expect("scene");
+    let prepared = prepare(&scene, &Options::default()).expect("prepared");
+    let sol = prepared.solution().expect("interreflection");
+    let occ = prepared.occluders().expect("occluders");
+    let grid = &scene.grids[0];
+    let fine = sol
+        .gather_grid_interpolated(grid, occ, &Silent)
+        .unwrap()
+        .expect("the 5 cm grid is interpolated");
+    let picks: Vec<usize> = (0..grid.len())
+        .step_by(3)
+        .filter(|&k| grid.point(k % grid.n1, k / grid.n1).x > 4.1)
+        .collect();
+    let receivers: Vec<Receiver> = picks
+        .iter()
+        .map(|&k| Receiver {
+            position: grid.point(k % grid.n1, k / grid.n1),
+            normal: DVec3::Z,
+        })
+        .collect();
+    let exact = prepared
+        .evaluate(Receivers::List(&receivers), &Silent)
+        .unwrap()
+        .indirect
+        .unwrap();
+    let mean = fine.iter().sum::<f64>() / fine.len() as f64;
+    let dim = exact.iter().sum::<f64>() / exact.len() as f64;
+    assert!(
+        exact.iter().all(|&e| e > 0.0) && dim < 0.25 * mean,
+        "the dim half is lit, dimly: {dim:.2} lx of {mean:.2} lx"
+    );
+    let err: Vec<f64> = picks
+        .iter()
+        .zip(&exact)
+        .map(|(&k, e)| (fine[k] - e).abs() / e)
+        .collect();
+    let worst = err.iter().fold(0.0, |a: f64, b| a.max(*b));
+    let mean_err = err.iter().sum::<f64>() / err.len() as f64;
+    let same = picks
+        .iter()
+        .zip(&exact)
+        .filter(|(&k, e)| fine[k] == **e)
+        .count();
+    eprintln!(
+        "worst {worst:.2e}, mean {mean_err:.2e} of the local value ({same} of {} exact; dim half {dim:.2} lx, grid mean {mean:.1} lx)",
+        picks.len()
+    );
+    assert!(
+        worst < 3e-2 && mean_err < 3e-3,
+        "worst {worst:.2e}, mean {mean_err:.2e} of the local value ({same} of {} exact; dim half {dim:.2} lx, grid mean {mean:.1} lx)",
+        picks.len()
+    );
+}

@@ -136,7 +136,7 @@ impl Exact<'_> {
         wanted.retain(|&(i, j)| self.at(i, j).is_nan());
         let n = self.grid.normal();
         let (sol, grid, occ) = (self.sol, self.grid, self.occ);
-        // Runs of one grid row (shadow rays are culled per run: radiosity::tile).
+        // Runs of one grid row, gathered in parallel.
         let mut runs: Vec<&[(usize, usize)]> = Vec::new();
         let mut rest = wanted.as_slice();
         while let Some(&(_, j)) = rest.first() {
@@ -151,7 +151,7 @@ impl Exact<'_> {
                 let mut v = vec![0.0; run.len()];
                 if !progress.cancelled() {
                     let pts: Vec<DVec3> = run.iter().map(|&(i, j)| grid.point(i, j)).collect();
-                    sol.gather_row(&pts, n, occ, &mut v);
+                    sol.gather_scattered(&pts, n, occ, &mut v);
                 }
                 v
             })

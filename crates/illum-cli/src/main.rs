@@ -52,12 +52,7 @@ fn main() -> ExitCode {
     output::install_signal_cleanup();
     let cli = match Cli::try_parse() {
         Ok(c) => c,
-        Err(e) => {
-            // clap prints help/version to stdout (exit 0) and usage errors to stderr (exit 2).
-            let code = e.exit_code();
-            let _ = e.print();
-            return ExitCode::from(u8::try_from(code).unwrap_or(2));
-        }
+        Err(e) => return clap_exit(&e),
     };
     let result = match &cli.command {
         Command::Calc(a) => cmd::calc::run(a),
@@ -81,4 +76,27 @@ fn main() -> ExitCode {
             ExitCode::from(u8::try_from(e.code).unwrap_or(1))
         }
     }
+}
+
+/// Ends on a clap result that is not a command: help and version go to stdout as clap writes
+/// them (exit 0), and so does the help that a missing subcommand shows (stderr, exit 2); a
+/// usage error is printed as every other error, `illum: error: …` with clap's explanation,
+/// usage line and hint after it, exit 2 (docs/cli.md).
+fn clap_exit(e: &clap::Error) -> ExitCode {
+    use clap::error::ErrorKind;
+    let code = u8::try_from(e.exit_code()).unwrap_or(2);
+    let plain = matches!(
+        e.kind(),
+        ErrorKind::DisplayHelp
+            | ErrorKind::DisplayVersion
+            | ErrorKind::DisplayHelpOnMissingArgumentOrSubcommand
+    );
+    if plain {
+        let _ = e.print();
+        return ExitCode::from(code);
+    }
+    let text = e.render().to_string();
+    let text = text.strip_prefix("error: ").unwrap_or(&text);
+    eprint!("illum: error: {text}");
+    ExitCode::from(code)
 }

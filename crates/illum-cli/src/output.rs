@@ -194,6 +194,7 @@ fn file_name(path: &Path) -> String {
 /// a path the file system cannot take (a directory, a FIFO or device) is an input error
 /// (exit 1), as docs/cli.md says.
 fn refuse(path: &Path, force: bool, inputs: &[&Path]) -> CliResult {
+    refuse_empty(path)?;
     if inputs.iter().any(|i| same_file(path, i)) {
         return Err(CliError::usage(format!(
             "refusing to write {}: it is an input of this command",
@@ -232,7 +233,19 @@ fn refuse(path: &Path, force: bool, inputs: &[&Path]) -> CliResult {
     Ok(())
 }
 
+/// An empty output path (`--json ''`) is a usage error (exit 2), refused before computing.
+fn refuse_empty(path: &Path) -> CliResult {
+    if path.as_os_str().is_empty() {
+        return Err(CliError::usage(
+            "empty output path: give a file name (or - for stdout where the command allows it)",
+        ));
+    }
+    Ok(())
+}
+
 /// Creates and removes a temporary file in `dir`: the only sure test that it is writable.
+/// An existing file `what` (given `--force`) is named as one that cannot be replaced: it is
+/// replaced by a temporary written beside it.
 fn probe_writable(dir: &Path, what: &Path) -> CliResult {
     let tmp = dir.join(format!(".illum-probe.{}.tmp", std::process::id()));
     let t = Temporary::new(tmp);
@@ -240,6 +253,13 @@ fn probe_writable(dir: &Path, what: &Path) -> CliResult {
         Ok(_) => {
             t.remove();
             Ok(())
+        }
+        Err(e) if fs::symlink_metadata(what).is_ok_and(|m| !m.is_dir()) => {
+            Err(CliError::input(format!(
+                "cannot replace {}: a file is replaced by a temporary written beside it and renamed over it, and {}",
+                what.display(),
+                unwritable_dir(dir, &e)
+            )))
         }
         Err(e) => Err(CliError::input(format!(
             "cannot write {}: {}",
@@ -306,6 +326,7 @@ pub fn check_json_outside_set(json: &Path, dir: &Path) -> CliResult {
 /// directory, or one that can be created (its nearest existing ancestor is a writable
 /// directory); not a file, and not one of `inputs`.
 pub fn check_output_dir(dir: &Path, inputs: &[&Path]) -> CliResult {
+    refuse_empty(dir)?;
     if inputs.iter().any(|i| same_file(dir, i)) {
         return Err(CliError::usage(format!(
             "refusing to write into {}: it is an input of this command",

@@ -416,7 +416,7 @@ fn near_misses_point_to_the_key_meant() {
         (
             "[[lights]]\ntype = \"point\"\n".into(),
             "lights",
-            "did you mean 'light'?",
+            "unknown table [[lights]] (did you mean [[light]]?)",
         ),
     ];
     for (text, key, needle) in cases {

@@ -246,7 +246,14 @@ fn lit_hour(
 ) -> Option<(LitHour, f64)> {
     let (opt, quantity, horizontal, layout) = (cx.opt, cx.quantity, cx.horizontal, cx.layout);
     let zenith = pos.apparent_zenith_deg;
-    let (dn, dh) = record_values(r, zenith, opt, quantity, tally)?;
+    // Illuminances alone (a .wea in units 3): they are used as given, and the Perez sky's
+    // irradiances come from inverting the efficacies.
+    let derived = crate::weather::inverse::with_irradiance(r, zenith);
+    let r = derived.as_ref().unwrap_or(r);
+    let (dn, dh) = match (&derived, quantity) {
+        (Some(d), Quantity::Illuminance) => crate::weather::inverse::given_illuminances(d),
+        _ => record_values(r, zenith, opt, quantity, tally)?,
+    };
     let to_sun = crate::sun_sky::sky::direction(zenith, pos.azimuth_deg);
     let half = HALF_ANGLE_1AU_DEG / pos.distance_au;
     let sun = (dn > 0.0).then(|| SunLight::new(to_sun, half, dn));

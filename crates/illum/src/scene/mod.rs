@@ -735,10 +735,19 @@ fn top_level<'a, 'i>(root: &'a DeTable<'i>, src: &Source) -> Result<TopLevel<'a,
                     .push((kind, array_of_tables(v, other, line, src)?));
             }
             other => {
+                // Quoted as written: `[[name]]` for an array of tables, `[name]` otherwise.
+                let quote = |name: &str, array: bool| match array {
+                    true => format!("[[{name}]]"),
+                    false => format!("[{name}]"),
+                };
+                let written = quote(other, matches!(v.get_ref(), DeValue::Array(_)));
                 let hint = value::suggest(other, TOP_LEVEL)
-                    .map(|t| format!(" (did you mean '{t}'?)"))
+                    .map(|t| {
+                        let single = ["scene", "calc", "annual"].contains(&t);
+                        format!(" (did you mean {}?)", quote(t, !single))
+                    })
                     .unwrap_or_default();
-                return Err(src.error(line, &format!("[{other}]"), other, format!("unknown table '{other}'{hint}: a scene has [scene], [calc], [annual], [[light]], [[array]], [[grid]], [[point]], [[observer]], [[viewpoint]], [[surface]], [[box]], [[mesh]], [[room]], [[task]], [[escape_route]] and [[anti_panic]]")));
+                return Err(src.error(line, &written, other, format!("unknown table {written}{hint}: a scene has [scene], [calc], [annual], [[light]], [[array]], [[grid]], [[point]], [[observer]], [[viewpoint]], [[surface]], [[box]], [[mesh]], [[room]], [[task]], [[escape_route]] and [[anti_panic]]")));
             }
         }
     }

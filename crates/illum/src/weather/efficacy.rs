@@ -81,6 +81,16 @@ const ZENITH: [Row; 8] = [
     [42.91, -19.62, 130.80, -164.08],
 ];
 
+/// Row `i` (0-based ε bin) of the diffuse horizontal efficacy table, a, b, c, d (lm/W).
+pub(super) fn diffuse_row(i: usize) -> [f64; 4] {
+    DIFFUSE[i]
+}
+
+/// Row `i` (0-based ε bin) of the direct normal efficacy table, a, b, c, d (lm/W).
+pub(super) fn direct_row(i: usize) -> [f64; 4] {
+    DIRECT[i]
+}
+
 /// The 0-based ε bin: 0 for ε < 1.065 (overcast; values below 1 included), 7 for ε ≥ 6.2.
 pub fn clearness_bin(epsilon: f64) -> usize {
     CLEARNESS_BOUNDS

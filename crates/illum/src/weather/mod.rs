@@ -1,6 +1,7 @@
 //! Weather files for annual daylight: EnergyPlus EPW ([`epw`]) and Radiance `.wea` ([`wea`])
 //! read into one typed [`Weather`], and the Perez et al. (1990) luminous efficacy model
-//! ([`efficacy`]) that turns irradiance into illuminance.
+//! ([`efficacy`]) that turns irradiance into illuminance, and its inverse ([`inverse`]) for
+//! files that give illuminances only.
 //!
 //! # Conventions
 //!
@@ -30,6 +31,7 @@
 
 pub mod efficacy;
 pub mod epw;
+pub mod inverse;
 pub mod wea;
 
 use std::fmt;

@@ -1,0 +1,138 @@
+//! The messages a user sees for argument and output mistakes, and their exit codes
+//! (docs/cli.md, "Exit codes"): every error starts with `illum: error:`.
+
+mod common;
+use common::{illum, stderr, stdout, tmpdir};
+use std::fs;
+
+/// A scene computed in an instant: one point light over one point.
+const TINY: &str = "[[light]]\ntype = \"point\"\nposition = [0, 0, 2]\nintensity_cd = 100\n\n[[point]]\nposition = [0, 0, 0]\n";
+
+fn tiny_scene(tag: &str) -> (std::path::PathBuf, String) {
+    let d = tmpdir(tag);
+    let p = d.join("tiny.toml");
+    fs::write(&p, TINY).unwrap();
+    (d, p.to_string_lossy().into_owned())
+}
+
+#[test]
+fn argument_errors_carry_the_prefix_the_usage_and_exit_2() {
+    for args in [
+        &["calc", "--no-such-option"][..],
+        &["no-such-command"][..],
+        &["convert", "1", "lx"][..],
+    ] {
+        let o = illum(args);
+        let e = stderr(&o);
+        assert_eq!(o.status.code(), Some(2), "{args:?}: {e}");
+        assert!(e.starts_with("illum: error: "), "{args:?}: {e}");
+        assert!(!e.contains("error: error"), "{e}");
+        assert!(e.contains("Usage: illum"), "{args:?}: {e}");
+        assert!(e.contains("--help"), "{args:?}: {e}");
+    }
+    let o = illum(&["calc", "--no-such-option"]);
+    assert!(
+        stderr(&o).starts_with("illum: error: unexpected argument '--no-such-option'"),
+        "{}",
+        stderr(&o)
+    );
+}
+
+#[test]
+fn help_and_version_are_not_errors() {
+    let o = illum(&["--help"]);
+    assert_eq!(o.status.code(), Some(0));
+    assert!(stdout(&o).contains("Usage: illum"), "{}", stdout(&o));
+    assert!(stderr(&o).is_empty());
+    let o = illum(&["--version"]);
+    assert_eq!(o.status.code(), Some(0));
+    assert!(stdout(&o).starts_with("illum "), "{}", stdout(&o));
+}
+
+#[test]
+fn an_unknown_array_of_tables_is_quoted_as_written() {
+    let d = tmpdir("boxes");
+    let p = d.join("boxes.toml");
+    fs::write(
+        &p,
+        format!("{TINY}\n[[boxes]]\nmin = [0, 0, 0]\nmax = [1, 1, 1]\n"),
+    )
+    .unwrap();
+    let o = illum(&["calc", p.to_str().unwrap()]);
+    let e = stderr(&o);
+    assert_eq!(o.status.code(), Some(1), "{e}");
+    assert!(
+        e.starts_with(&format!("illum: error: {}:9: [[boxes]]", p.display())),
+        "{e}"
+    );
+    assert!(
+        e.contains("unknown table [[boxes]] (did you mean [[box]]?)"),
+        "{e}"
+    );
+    assert!(!e.contains("'[boxes]'") && !e.contains(" [boxes]"), "{e}");
+    // A plain table keeps its single brackets, and so does the suggestion.
+    fs::write(&p, format!("{TINY}\n[calcs]\nx = 1\n")).unwrap();
+    let e = stderr(&illum(&["calc", p.to_str().unwrap()]));
+    assert!(
+        e.contains("unknown table [calcs] (did you mean [calc]?)"),
+        "{e}"
+    );
+}
+
+#[test]
+fn an_empty_output_path_is_a_usage_error() {
+    let (_d, scene) = tiny_scene("empty_json");
+    let o = illum(&["calc", &scene, "--json", ""]);
+    let e = stderr(&o);
+    assert_eq!(o.status.code(), Some(2), "{e}");
+    assert_eq!(
+        e.trim_end(),
+        "illum: error: empty output path: give a file name (or - for stdout where the command allows it)"
+    );
+    // `--out ''` is refused by the argument parser itself, with the same prefix.
+    let o = illum(&["calc", &scene, "--out", ""]);
+    let e = stderr(&o);
+    assert_eq!(o.status.code(), Some(2), "{e}");
+    assert!(
+        e.starts_with("illum: error: a value is required for '--out <DIR>'"),
+        "{e}"
+    );
+}
+
+/// `/proc/self/status` exists; with `--force` it cannot be replaced because `/proc/self`
+/// takes no temporary file beside it. The message says so (not "does not accept new files"
+/// alone, as if the file were new), exit 1.
+#[cfg(target_os = "linux")]
+#[test]
+fn a_proc_file_is_named_as_one_that_cannot_be_replaced() {
+    let (_d, scene) = tiny_scene("proc");
+    let o = illum(&["calc", &scene, "--json", "/proc/self/status", "--force"]);
+    let e = stderr(&o);
+    assert_eq!(o.status.code(), Some(1), "{e}");
+    assert!(
+        e.starts_with("illum: error: cannot replace /proc/self/status: "),
+        "{e}"
+    );
+    assert!(e.contains("/proc/self does not accept new files"), "{e}");
+}
+
+/// docs/cli.md: an output file's directory must exist (exit 1); an `--out` directory is
+/// created with its missing parents.
+#[test]
+fn missing_directories_for_files_and_for_out_sets() {
+    let (d, scene) = tiny_scene("missing_dirs");
+    let json = d.join("no/such/dir/r.json");
+    let o = illum(&["calc", &scene, "--json", json.to_str().unwrap()]);
+    let e = stderr(&o);
+    assert_eq!(o.status.code(), Some(1), "{e}");
+    assert!(e.starts_with("illum: error: cannot write "), "{e}");
+    assert!(!json.exists());
+    let out = d.join("a/b/c");
+    let o = illum(&["calc", &scene, "--out", out.to_str().unwrap()]);
+    assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+    assert!(
+        out.join("results.json").is_file(),
+        "{:?}",
+        fs::read_dir(&out).map(|r| r.count())
+    );
+}

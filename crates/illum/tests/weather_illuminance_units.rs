@@ -164,7 +164,9 @@ fn a_units_3_wea_year_matches_the_epw_with_its_illuminance_fields() {
         / bright.len() as f64)
         .sqrt();
     println!("vertical south: annual sum {rel:+.3e} relative; over the {} hours above 1000 lx rms {rms:.3e}, worst {worst:.3e}", bright.len());
+    // Stated tolerances (measured: +0.60 % and 4.0 %).
     assert!(rel.abs() < 0.01, "{rel}");
+    assert!(rms < 0.05, "{rms}");
     // The default efficacy gives the same year: a units-3 file's illuminances are used as
     // given under either setting.
     assert_eq!(e_perez, e_wea);

@@ -19,7 +19,8 @@
 //! Records are `month day hour value1 value2`, `hour` a decimal local standard time that
 //! marks the *instant* of the record (`epw2wea` writes the middle of each EPW hour, `h − 0.5`).
 //! `weather_data_file_units` says what the values are: `1` direct normal and diffuse
-//! horizontal irradiance, W/m²; `3` direct normal and diffuse horizontal illuminance, lx.
+//! horizontal irradiance, W/m²; `3` direct normal and diffuse horizontal illuminance, lx
+//! (the annual engine finds the Perez sky's irradiances by [`super::inverse`]).
 //! (`2`, direct *horizontal* irradiance, is refused: it needs the sun's position to convert.)
 //! Each record's interval is centred on its instant, as wide as the spacing of the file's
 //! first two records (1 h when they are on different days or the file has one record).

@@ -55,7 +55,7 @@ fn diffuse_in_bin(i: usize, e_d: f64, w: f64, cos_z: f64, m_over_i0: f64) -> Opt
     let mut d = e_d / 110.0;
     for _ in 0..200 {
         let k = diffuse_efficacy(i, w, cos_z, d * m_over_i0);
-        if !(k > 0.0) {
+        if k.is_nan() || k <= 0.0 {
             return None;
         }
         let next = e_d / k;

@@ -34,28 +34,65 @@ const Q: [f64; 11] = [
 /// arguments; infinite arguments give NaN, NaN gives NaN.
 #[inline(always)]
 pub fn atan2(y: f64, x: f64) -> f64 {
-    let (ax, ay) = (x.abs(), y.abs());
-    let (mx, mn) = if ay > ax { (ay, ax) } else { (ax, ay) };
-    // One division for both branches of the reduction.
-    let big = mn > TAN_PI_8 * mx;
-    let (num, den) = if big { (mn - mx, mn + mx) } else { (mn, mx) };
-    let z = num / if mx > 0.0 { den } else { 1.0 };
-    let t = z * z;
-    let mut q = Q[10];
-    for &c in Q[..10].iter().rev() {
-        q = q * t + c;
+    let a = Atan2::reduce(y, x);
+    a.finish(a.num / a.den)
+}
+
+/// The range reduction of atan2(y, x), split from the polynomial so that a caller can form
+/// the quotient `num / den` itself (e.g. several quotients from one division):
+/// atan2(y, x) = `finish(num / den)`.
+#[derive(Clone, Copy, Debug)]
+pub struct Atan2 {
+    /// Numerator of the reduced argument z (|z| ≤ tan(π/8) when the quotient is exact).
+    pub num: f64,
+    /// Denominator of z: positive, 1 when x = y = 0.
+    pub den: f64,
+    big: bool,
+    swap: bool,
+    neg_x: bool,
+    y: f64,
+}
+
+impl Atan2 {
+    /// The reduction of atan2(y, x): z = num / den with |z| ≤ tan(π/8).
+    #[inline(always)]
+    pub fn reduce(y: f64, x: f64) -> Atan2 {
+        let (ax, ay) = (x.abs(), y.abs());
+        let swap = ay > ax;
+        let (mx, mn) = if swap { (ay, ax) } else { (ax, ay) };
+        // One division for both branches of the reduction.
+        let big = mn > TAN_PI_8 * mx;
+        let (num, den) = if big { (mn - mx, mn + mx) } else { (mn, mx) };
+        Atan2 {
+            num,
+            den: if mx > 0.0 { den } else { 1.0 },
+            big,
+            swap,
+            neg_x: x.is_sign_negative(),
+            y,
+        }
     }
-    let mut r = z + z * (t * q);
-    if big {
-        r += FRAC_PI_4;
+
+    /// atan2(y, x), rad, from the reduced argument `z` ≈ num / den.
+    #[inline(always)]
+    pub fn finish(&self, z: f64) -> f64 {
+        let t = z * z;
+        let mut q = Q[10];
+        for &c in Q[..10].iter().rev() {
+            q = q * t + c;
+        }
+        let mut r = z + z * (t * q);
+        if self.big {
+            r += FRAC_PI_4;
+        }
+        if self.swap {
+            r = FRAC_PI_2 - r;
+        }
+        if self.neg_x {
+            r = PI - r;
+        }
+        r.copysign(self.y)
     }
-    if ay > ax {
-        r = FRAC_PI_2 - r;
-    }
-    if x.is_sign_negative() {
-        r = PI - r;
-    }
-    r.copysign(y)
 }
 
 #[cfg(test)]

@@ -139,6 +139,120 @@ impl CellBox {
     }
 }
 
+/// Most γ cells a [`CellSpan`] covers.
+pub const SPAN_GAMMA: usize = 4;
+/// Most C cells a [`CellSpan`] covers.
+pub const SPAN_C: usize = 2;
+
+/// A few neighbouring cells of a [`CellTable`] (made by [`CellTable::cell_span`]): up to
+/// [`SPAN_GAMMA`] γ cells by up to [`SPAN_C`] C cells, with their nodes and corner
+/// intensities, so that a block of angle pairs known to lie inside is interpolated branch
+/// free (each angle's cell picked by comparisons with the nodes, the corners by selects;
+/// the loops vectorise), with [`CellTable::intensity`]'s value, bit for bit.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct CellSpan {
+    /// γ cells covered (1 to [`SPAN_GAMMA`]).
+    kg: usize,
+    /// C cells covered (1 to [`SPAN_C`]); 0 for a rotationally symmetric table.
+    kc: usize,
+    /// γ: the lower node (degrees) and 1 / width (1/degree) of each cell; the upper node of
+    /// the last in `gx[kg]`.
+    gx: [f64; SPAN_GAMMA + 1],
+    giw: [f64; SPAN_GAMMA],
+    /// C likewise.
+    cx: [f64; SPAN_C + 1],
+    ciw: [f64; SPAN_C],
+    /// The intensities at the nodes, cd: `v[p][k]` at the span's C node p and γ node k.
+    v: [[f64; SPAN_GAMMA + 1]; SPAN_C + 1],
+}
+
+impl CellSpan {
+    /// Whether (C, γ), degrees, lies inside the span (lower node ≤ angle < upper node on
+    /// each axis); NaN is not inside.
+    #[inline(always)]
+    pub fn holds(&self, c_deg: f64, gamma_deg: f64) -> bool {
+        let g = self.gx[0] <= gamma_deg && gamma_deg < self.gx[self.kg];
+        let c = self.kc == 0 || (self.cx[0] <= c_deg && c_deg < self.cx[self.kc]);
+        g & c
+    }
+
+    /// The intensities at `gamma_deg[l]`, `c_deg[l]` into `out[l]`, cd, for every lane l;
+    /// lanes whose angles lie inside the span ([`Self::holds`]) get
+    /// [`CellTable::intensity`]'s value bit for bit, the others an unspecified value.
+    #[inline(always)]
+    pub fn intensities<const N: usize>(
+        &self,
+        c_deg: &[f64; N],
+        gamma_deg: &[f64; N],
+        out: &mut [f64; N],
+    ) {
+        match (self.kg, self.kc) {
+            (1, 0) => self.fill::<1, 0, N>(c_deg, gamma_deg, out),
+            (2, 0) => self.fill::<2, 0, N>(c_deg, gamma_deg, out),
+            (3, 0) => self.fill::<3, 0, N>(c_deg, gamma_deg, out),
+            (_, 0) => self.fill::<4, 0, N>(c_deg, gamma_deg, out),
+            (1, 1) => self.fill::<1, 1, N>(c_deg, gamma_deg, out),
+            (2, 1) => self.fill::<2, 1, N>(c_deg, gamma_deg, out),
+            (3, 1) => self.fill::<3, 1, N>(c_deg, gamma_deg, out),
+            (_, 1) => self.fill::<4, 1, N>(c_deg, gamma_deg, out),
+            (1, _) => self.fill::<1, 2, N>(c_deg, gamma_deg, out),
+            (2, _) => self.fill::<2, 2, N>(c_deg, gamma_deg, out),
+            (3, _) => self.fill::<3, 2, N>(c_deg, gamma_deg, out),
+            (_, _) => self.fill::<4, 2, N>(c_deg, gamma_deg, out),
+        }
+    }
+
+    /// [`Self::intensities`] for `KG` γ cells and `KC` C cells (both as in the span).
+    #[inline(always)]
+    fn fill<const KG: usize, const KC: usize, const N: usize>(
+        &self,
+        c_deg: &[f64; N],
+        gamma_deg: &[f64; N],
+        out: &mut [f64; N],
+    ) {
+        let lerp = |a: f64, b: f64, t: f64| a * (1.0 - t) + b * t;
+        let pick = |ge: bool, new: f64, old: f64| if ge { new } else { old };
+        for l in 0..N {
+            let g = gamma_deg[l];
+            // The γ cell: the last whose lower node is ≤ γ; its node, width and the corner
+            // values of every C node of the span.
+            let (mut x, mut iw) = (self.gx[0], self.giw[0]);
+            let mut a = [0.0; SPAN_C + 1];
+            let mut b = [0.0; SPAN_C + 1];
+            for p in 0..=KC {
+                (a[p], b[p]) = (self.v[p][0], self.v[p][1]);
+            }
+            for k in 1..KG {
+                let ge = g >= self.gx[k];
+                (x, iw) = (pick(ge, self.gx[k], x), pick(ge, self.giw[k], iw));
+                for p in 0..=KC {
+                    a[p] = pick(ge, self.v[p][k], a[p]);
+                    b[p] = pick(ge, self.v[p][k + 1], b[p]);
+                }
+            }
+            let tv = ((g - x) * iw).clamp(0.0, 1.0);
+            let mut plane = [0.0; SPAN_C + 1];
+            for p in 0..=KC {
+                plane[p] = lerp(a[p], b[p], tv);
+            }
+            if KC == 0 {
+                out[l] = plane[0];
+                continue;
+            }
+            let c = c_deg[l];
+            let (mut x, mut iw) = (self.cx[0], self.ciw[0]);
+            let (mut lo, mut hi) = (plane[0], plane[1]);
+            for k in 1..KC {
+                let ge = c >= self.cx[k];
+                (x, iw) = (pick(ge, self.cx[k], x), pick(ge, self.ciw[k], iw));
+                (lo, hi) = (pick(ge, plane[k], lo), pick(ge, plane[k + 1], hi));
+            }
+            let th = ((c - x) * iw).clamp(0.0, 1.0);
+            out[l] = lerp(lo, hi, th);
+        }
+    }
+}
+
 /// The cells of the last lookup of [`CellTable::intensity_near`]: a starting guess for the
 /// next one.
 #[derive(Clone, Copy, Debug, Default)]
@@ -236,6 +350,67 @@ impl CellTable {
         })
     }
 
+    /// The cells that hold every angle pair with γ in [g_lo, g_hi] and C in [c_lo, c_hi]
+    /// (degrees, C in [0, 360)) strictly inside their lower and upper nodes, as a
+    /// [`CellSpan`]; `None` when that takes more than [`SPAN_GAMMA`] × [`SPAN_C`] cells, at
+    /// or beyond the table's ends, or for NaN. Any pair inside the span ([`CellSpan::holds`])
+    /// has its cell in [`Self::intensity`], and [`CellSpan::intensities`] gives its value bit
+    /// for bit.
+    pub fn cell_span(&self, c_lo: f64, c_hi: f64, g_lo: f64, g_hi: f64) -> Option<CellSpan> {
+        let (j0, kg) = Self::axis_span(&self.gamma, g_lo, g_hi, SPAN_GAMMA)?;
+        let mut span = CellSpan {
+            kg,
+            kc: 0,
+            gx: [0.0; SPAN_GAMMA + 1],
+            giw: [0.0; SPAN_GAMMA],
+            cx: [0.0; SPAN_C + 1],
+            ciw: [0.0; SPAN_C],
+            v: [[0.0; SPAN_GAMMA + 1]; SPAN_C + 1],
+        };
+        span.gx[..=kg].copy_from_slice(&self.gamma.x[j0..=j0 + kg]);
+        span.giw[..kg].copy_from_slice(&self.gamma.inv_width[j0..j0 + kg]);
+        let i0 = match &self.c {
+            None => 0,
+            Some(axis) => {
+                if !(c_lo >= 0.0 && c_hi < 360.0) {
+                    return None;
+                }
+                let (i0, kc) = Self::axis_span(axis, c_lo, c_hi, SPAN_C)?;
+                span.kc = kc;
+                span.cx[..=kc].copy_from_slice(&axis.x[i0..=i0 + kc]);
+                span.ciw[..kc].copy_from_slice(&axis.inv_width[i0..i0 + kc]);
+                i0
+            }
+        };
+        for p in 0..=span.kc {
+            for k in 0..=kg {
+                span.v[p][k] = self.node_value(i0 + p, j0 + k, span.kc == 0);
+            }
+        }
+        Some(span)
+    }
+
+    /// The first cell and the cell count (at most `max`) of `axis` whose cells hold [lo, hi]
+    /// strictly below the last one's upper node; `None` beyond the nodes or for NaN.
+    fn axis_span(axis: &BinnedAxis, lo: f64, hi: f64, max: usize) -> Option<(usize, usize)> {
+        let (first, _) = axis.locate(lo)?;
+        let (last, _) = axis.locate(hi)?;
+        let (x0, x1) = (axis.x[first], axis.x[last + 1]);
+        let count = last + 1 - first.min(last + 1);
+        (x0 <= lo && hi < x1 && (1..=max).contains(&count)).then_some((first, count))
+    }
+
+    /// The intensity at C node i and γ node j (i = 0 for a rotationally symmetric table),
+    /// cd, read from the cells' corners.
+    fn node_value(&self, i: usize, j: usize, rotational: bool) -> f64 {
+        let c_cells = self.quads.len() / self.gamma_cells;
+        let ci = if rotational { 0 } else { i.min(c_cells - 1) };
+        let cj = j.min(self.gamma_cells - 1);
+        let q = &self.quads[ci * self.gamma_cells + cj];
+        let row = if rotational { 0 } else { i - ci };
+        q[2 * row + (j - cj)]
+    }
+
     /// The bilinear value in the cells `locate(axis, value, is_c)` finds on the γ axis, then
     /// (unless rotationally symmetric) on the C axis.
     #[inline(always)]
@@ -305,6 +480,50 @@ mod tests {
             assert!(checked > 3000, "{checked}");
             assert!(t.cell_box(10.0, 90.0).is_none() && t.cell_box(10.0, f64::NAN).is_none());
             assert_eq!(t.cell_box(360.0, 10.0).is_none(), !rotational);
+        }
+    }
+
+    /// A span's values are the table's, bit for bit, for angle pairs inside it; spans of
+    /// too many cells, across the table's ends or C = 360°, and NaN give none.
+    #[test]
+    fn cell_span_is_the_table_lookup_bit_for_bit() {
+        for rotational in [false, true] {
+            let t = table(rotational);
+            let mut checked = 0;
+            for k in 0..600 {
+                // Spans of 1 to 5 γ cells and 1 to 3 C cells, at varying places.
+                let (c_lo, g_lo) = ((k as f64 * 7.31) % 250.0, (k as f64 * 1.37) % 60.0);
+                let (c_hi, g_hi) = (c_lo + (k % 7) as f64 * 13.0, g_lo + (k % 5) as f64 * 4.9);
+                let Some(s) = t.cell_span(c_lo, c_hi, g_lo, g_hi) else {
+                    let gamma_cells = (g_hi / 5.0).floor() - (g_lo / 5.0).floor() + 1.0;
+                    let c_cells = (c_hi / 45.0).floor() - (c_lo / 45.0).floor() + 1.0;
+                    let c_too_many = !rotational && c_cells > SPAN_C as f64;
+                    assert!(gamma_cells > SPAN_GAMMA as f64 || c_too_many, "{k}");
+                    continue;
+                };
+                let mut next = 0.5_f64;
+                let (mut cs, mut gs) = ([0.0; 16], [0.0; 16]);
+                for l in 0..16 {
+                    next = (next * 3.9 * (1.0 - next)).clamp(1e-6, 1.0 - 1e-6);
+                    cs[l] = c_lo + (c_hi - c_lo) * next;
+                    gs[l] = g_hi - (g_hi - g_lo) * next;
+                }
+                (cs[0], gs[0]) = (c_lo, g_lo);
+                let mut out = [0.0; 16];
+                s.intensities(&cs, &gs, &mut out);
+                for l in 0..16 {
+                    assert!(s.holds(cs[l], gs[l]));
+                    let exact = t.intensity(cs[l], gs[l]);
+                    assert_eq!(out[l].to_bits(), exact.to_bits(), "C {} γ {}", cs[l], gs[l]);
+                    checked += 1;
+                }
+            }
+            assert!(checked > 3000, "{checked}");
+            assert!(t.cell_span(0.0, 10.0, 0.0, 90.0).is_none());
+            assert!(t.cell_span(0.0, 10.0, 80.0, 90.0).is_none());
+            assert!(t.cell_span(0.0, 10.0, f64::NAN, 3.0).is_none());
+            assert_eq!(t.cell_span(350.0, 360.0, 1.0, 2.0).is_none(), !rotational);
+            assert_eq!(t.cell_span(0.0, 130.0, 1.0, 2.0).is_none(), !rotational);
         }
     }
 }

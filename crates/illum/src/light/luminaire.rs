@@ -338,6 +338,7 @@ fn far_field_row(
     let mut w = [0.0; BLOCK];
     let mut cs = [0.0; BLOCK];
     let mut gs = [0.0; BLOCK];
+    let mut vals = [0.0; BLOCK];
     let n_len = n.length();
     // The cells of the last lookup: along a row the next receiver's are most often the same.
     let mut hint = CellHint::default();
@@ -361,14 +362,21 @@ fn far_field_row(
             cs[i] = c;
             gs[i] = gamma;
         }
-        // Most often every lit receiver of the block lies in one cell: then no lookup.
-        let first = (0..m).find(|&i| w[i] != 0.0);
-        let cell = first.and_then(|k| cells.cell_box(cs[k], gs[k]));
-        if let Some(b) = cell.filter(|b| (0..m).all(|i| w[i] == 0.0 || b.holds(cs[i], gs[i]))) {
+        // Most often the lit receivers of the block lie in a few neighbouring cells: then
+        // they are interpolated together, branch free, without locating each angle.
+        let span = lit_span(&cs[..m], &w[..m])
+            .zip(lit_span(&gs[..m], &w[..m]))
+            .and_then(|((c_lo, c_hi), (g_lo, g_hi))| cells.cell_span(c_lo, c_hi, g_lo, g_hi));
+        if let Some(s) =
+            span.filter(|s| (0..m).fold(true, |ok, i| ok & (w[i] == 0.0 || s.holds(cs[i], gs[i]))))
+        {
+            s.intensities(&cs, &gs, &mut vals);
             for i in 0..m {
-                if w[i] != 0.0 {
-                    ob[i] += w[i] * b.intensity(cs[i], gs[i]);
-                }
+                ob[i] = if w[i] != 0.0 {
+                    ob[i] + w[i] * vals[i]
+                } else {
+                    ob[i]
+                };
             }
             continue;
         }
@@ -378,6 +386,33 @@ fn far_field_row(
             }
         }
     }
+}
+
+/// The smallest and largest of the entries of `v` whose weight in `w` is not zero (NaN
+/// entries are passed over), or `None` when there are none. Four running extremes side by
+/// side (they vectorise), then combined.
+#[inline(always)]
+fn lit_span(v: &[f64], w: &[f64]) -> Option<(f64, f64)> {
+    let (mut lo, mut hi) = ([f64::INFINITY; 4], [f64::NEG_INFINITY; 4]);
+    let mut fold = |k: usize, a: f64, lit: bool| {
+        lo[k] = if lit && a < lo[k] { a } else { lo[k] };
+        hi[k] = if lit && a > hi[k] { a } else { hi[k] };
+    };
+    let (quads, wq) = (v.chunks_exact(4), w.chunks_exact(4));
+    for (k, (&a, &b)) in quads.remainder().iter().zip(wq.remainder()).enumerate() {
+        fold(k, a, b != 0.0);
+    }
+    for (q, qw) in quads.zip(wq) {
+        for k in 0..4 {
+            fold(k, q[k], qw[k] != 0.0);
+        }
+    }
+    let (mut l, mut h) = (lo[0], hi[0]);
+    for k in 1..4 {
+        l = if lo[k] < l { lo[k] } else { l };
+        h = if hi[k] > h { hi[k] } else { h };
+    }
+    (l <= h).then_some((l, h))
 }
 
 impl Light for LuminaireLight {

@@ -73,7 +73,8 @@ impl Atan2 {
         }
     }
 
-    /// atan2(y, x), rad, from the reduced argument `z` ≈ num / den.
+    /// atan2(y, x), rad, from the reduced argument `z` ≈ num / den (Q by Horner's rule:
+    /// [`atan2`]'s bits).
     #[inline(always)]
     pub fn finish(&self, z: f64) -> f64 {
         let t = z * z;
@@ -81,7 +82,29 @@ impl Atan2 {
         for &c in Q[..10].iter().rev() {
             q = q * t + c;
         }
-        let mut r = z + z * (t * q);
+        self.unfold(z + z * (t * q))
+    }
+
+    /// [`Self::finish`] with Q evaluated by Estrin's scheme (pairs of terms combined with
+    /// t², t⁴, t⁸: a dependency chain of 6 operations instead of Horner's 20, so a vector
+    /// loop is not held up by latency). Not the same bits as [`Self::finish`]; within a
+    /// few ulps of `f64::atan2` alike (tested).
+    #[inline(always)]
+    pub fn finish_estrin(&self, z: f64) -> f64 {
+        let t = z * z;
+        let (t2, pair) = (t * t, |k: usize| Q[k] + Q[k + 1] * t);
+        let t4 = t2 * t2;
+        let low = pair(0) + pair(2) * t2;
+        let mid = pair(4) + pair(6) * t2;
+        let high = pair(8) + Q[10] * t2;
+        let q = (low + mid * t4) + high * (t4 * t4);
+        self.unfold(z + z * (t * q))
+    }
+
+    /// The angle, rad, from the reduced angle `r` = atan z.
+    #[inline(always)]
+    fn unfold(&self, r: f64) -> f64 {
+        let mut r = r;
         if self.big {
             r += FRAC_PI_4;
         }
@@ -142,6 +165,32 @@ mod tests {
             "worst absolute difference {worst_abs:e}"
         );
         assert!(worst_ulps <= 4.0, "worst difference {worst_ulps} ulps");
+    }
+
+    /// The reduction with one division for both quotients and Estrin's polynomial, as the
+    /// luminaire kernel uses them, stays within a few ulps of `f64::atan2`.
+    #[test]
+    fn shared_division_and_estrin_match_std_atan2() {
+        let mut s = 0x2545_f491_4f6c_dd1d_u64;
+        let mut next = || {
+            s ^= s << 13;
+            s ^= s >> 7;
+            s ^= s << 17;
+            (s >> 11) as f64 / (1u64 << 53) as f64
+        };
+        let mut worst: f64 = 0.0;
+        for _ in 0..200_000 {
+            let (y1, x1) = (2.0 * next() - 1.0, 2.0 * next() - 1.0);
+            let (y2, x2) = (next() * 30.0, 10.0 * next() - 5.0);
+            let (a, b) = (Atan2::reduce(y1, x1), Atan2::reduce(y2, x2));
+            let inv = 1.0 / (a.den * b.den);
+            let ra = a.finish_estrin(a.num * b.den * inv);
+            let rb = b.finish_estrin(b.num * a.den * inv);
+            worst = worst
+                .max(ulps(ra, y1.atan2(x1)))
+                .max(ulps(rb, y2.atan2(x2)));
+        }
+        assert!(worst <= 8.0, "worst difference {worst} ulps");
     }
 
     #[test]

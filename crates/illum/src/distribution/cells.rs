@@ -9,6 +9,10 @@
 //! two at most, more only when the bin count is capped). The cell is the one a binary
 //! search finds, and the fraction within it is computed as the grid computes it, so the
 //! values are identical.
+//!
+//! A block of angle pairs inside a few neighbouring cells ([`CellSpan`]) is interpolated
+//! without locating each: per angle, its cell is picked by comparisons with the span's
+//! nodes and the corners by selects, in loops that vectorise; the same bits again.
 
 /// One axis of a table (degrees), located by uniform bins.
 #[derive(Clone, Debug, PartialEq)]

@@ -9,8 +9,10 @@
 //! rule), where the far-field assumption fails.
 
 use super::Light;
-use crate::distribution::{CellHint, CellTable, IntensityDistribution, PhotometricType, Symmetry};
-use crate::fastmath;
+use crate::distribution::{
+    CellHint, CellSpan, CellTable, IntensityDistribution, PhotometricType, Symmetry,
+};
+use crate::fastmath::{self, Atan2};
 use crate::geometry::Frame;
 use crate::photometry::Luminaire;
 use glam::DVec3;
@@ -194,18 +196,53 @@ impl LuminaireLight {
     /// Far-field illuminance at `p` from the photometric centre moved by `offset`.
     #[inline(always)]
     fn far_illuminance(&self, offset: DVec3, p: DVec3, n: DVec3) -> f64 {
-        let (w, l) = self.far_weight(self.position + offset, p, n);
+        let origin = self.position + offset;
+        if self.type_c {
+            let (w, c, gamma) = self.far_geometry(p - origin, n);
+            if w == 0.0 {
+                return 0.0;
+            }
+            return w * self.luminaire.grid.intensity_hv_inline(c, gamma);
+        }
+        let (w, l) = self.far_weight(origin, p, n);
         if w == 0.0 {
             return 0.0;
         }
-        let g = &self.luminaire.grid;
-        let i = if self.type_c {
-            let (c, gamma) = self.c_gamma_deg(l);
-            g.intensity_hv_inline(c, gamma)
+        w * self.luminaire.grid.intensity_cd(l.normalize())
+    }
+
+    /// Type C: [`Self::far_weight_r`]'s weight of the vector `r` = receiver − origin (m)
+    /// and the angles (C, γ) of [`Self::c_gamma_deg`], degrees, with one division for
+    /// 1/|r| and both angles' reduced arguments (each then within a few ulps of its own
+    /// quotient; distances between 1e-100 and 1e100 m). The row kernel and the point path
+    /// both compute it, so they agree bit for bit.
+    #[inline(always)]
+    fn far_geometry(&self, r: DVec3, n: DVec3) -> (f64, f64, f64) {
+        let d = r.length_squared().sqrt();
+        let l = self.frame.to_local(r);
+        let rho = (l.x * l.x + l.y * l.y).sqrt();
+        let (ag, ac) = (Atan2::reduce(rho, -l.z), Atan2::reduce(l.y, l.x));
+        let dens = ag.den * ac.den;
+        let inv = 1.0 / (dens * d);
+        let inv_d = dens * inv;
+        let gamma = ag.finish_estrin(ag.num * (ac.den * d) * inv).to_degrees();
+        let c = if self.rotational {
+            0.0
         } else {
-            g.intensity_cd(l.normalize())
+            let c = ac.finish_estrin(ac.num * (ag.den * d) * inv).to_degrees();
+            if c < 0.0 {
+                c + 360.0
+            } else {
+                c
+            }
         };
-        w * i
+        let cos_r = -n.dot(r) * inv_d;
+        let cos_gamma = -l.z * inv_d;
+        let (lo, hi) = self.cos_window.unwrap_or((-2.0, 2.0));
+        // Written so that r = 0 (inv_d NaN) gives 0.
+        let lit = cos_r > 0.0 && cos_gamma >= lo && cos_gamma <= hi;
+        let w = self.scale * cos_r * inv_d * inv_d;
+        (if lit { w } else { 0.0 }, c, gamma)
     }
 }
 
@@ -323,9 +360,12 @@ impl LuminaireLight {
 /// Per block of [`BLOCK`] receivers: the receivers are transposed to structure-of-arrays
 /// form (relative to the photometric centre); the block is skipped when its bounding sphere
 /// lies outside the lit cone or behind the receivers (`block_unlit`); else the geometry and
-/// both angles are computed for all of them in one branch-free loop (it vectorises), then
-/// the table ([`CellTable`]) looked up for the lit ones. Gives the same bits as
-/// `far_illuminance`, for every receiver.
+/// both angles are computed for all of them in one branch-free loop (`far_geometry`: one
+/// division, Estrin polynomials; it vectorises); when the lit ones' angles lie in at most
+/// [`SPAN_GAMMA`](crate::distribution::SPAN_GAMMA) × [`SPAN_C`](crate::distribution::SPAN_C)
+/// cells (the previous block's, or found once), they are interpolated together branch free
+/// ([`CellSpan::intensities`]), else looked up one by one in the table ([`CellTable`]).
+/// Gives the same bits as `far_illuminance`, for every receiver.
 #[multiversion(targets("x86_64+avx2+fma", "x86_64+avx", "aarch64+neon"))]
 fn far_field_row(
     light: &LuminaireLight,
@@ -342,6 +382,8 @@ fn far_field_row(
     let n_len = n.length();
     // The cells of the last lookup: along a row the next receiver's are most often the same.
     let mut hint = CellHint::default();
+    // The cells of the last block interpolated together.
+    let mut last: Option<CellSpan> = None;
     for (pb, ob) in points.chunks(BLOCK).zip(out.chunks_mut(BLOCK)) {
         let m = pb.len();
         for (i, p) in pb.iter().enumerate() {
@@ -356,20 +398,27 @@ fn far_field_row(
         // All BLOCK lanes (a short last block leaves earlier values, computed and unused).
         for i in 0..BLOCK {
             let r = DVec3::new(soa[0][i], soa[1][i], soa[2][i]);
-            let (wi, l) = light.far_weight_r(r, n);
-            let (c, gamma) = light.c_gamma_deg(l);
+            let (wi, c, gamma) = light.far_geometry(r, n);
             w[i] = wi;
             cs[i] = c;
             gs[i] = gamma;
         }
         // Most often the lit receivers of the block lie in a few neighbouring cells: then
-        // they are interpolated together, branch free, without locating each angle.
-        let span = lit_span(&cs[..m], &w[..m])
-            .zip(lit_span(&gs[..m], &w[..m]))
-            .and_then(|((c_lo, c_hi), (g_lo, g_hi))| cells.cell_span(c_lo, c_hi, g_lo, g_hi));
-        if let Some(s) =
-            span.filter(|s| (0..m).fold(true, |ok, i| ok & (w[i] == 0.0 || s.holds(cs[i], gs[i]))))
-        {
+        // they are interpolated together, branch free, without locating each angle. The
+        // previous block's cells are kept when they hold this block's angles.
+        let ranges = lit_span(&cs[..m], &w[..m]).zip(lit_span(&gs[..m], &w[..m]));
+        let mut span = None;
+        if let Some(((c_lo, c_hi), (g_lo, g_hi))) = ranges {
+            let kept = last
+                .as_ref()
+                .is_some_and(|s| s.holds(c_lo, g_lo) && s.holds(c_hi, g_hi));
+            if !kept {
+                last = cells.cell_span(c_lo, c_hi, g_lo, g_hi);
+            }
+            span = last.as_ref();
+        }
+        // Every lit angle is a number within the ranges, so inside the span.
+        if let Some(s) = span {
             s.intensities(&cs, &gs, &mut vals);
             for i in 0..m {
                 ob[i] = if w[i] != 0.0 {
@@ -388,15 +437,17 @@ fn far_field_row(
     }
 }
 
-/// The smallest and largest of the entries of `v` whose weight in `w` is not zero (NaN
-/// entries are passed over), or `None` when there are none. Four running extremes side by
-/// side (they vectorise), then combined.
+/// The smallest and largest of the entries of `v` whose weight in `w` is not zero, or `None`
+/// when there are none or one of them is NaN. Four running extremes side by side (they
+/// vectorise), then combined.
 #[inline(always)]
 fn lit_span(v: &[f64], w: &[f64]) -> Option<(f64, f64)> {
     let (mut lo, mut hi) = ([f64::INFINITY; 4], [f64::NEG_INFINITY; 4]);
+    let mut nan = [false; 4];
     let mut fold = |k: usize, a: f64, lit: bool| {
         lo[k] = if lit && a < lo[k] { a } else { lo[k] };
         hi[k] = if lit && a > hi[k] { a } else { hi[k] };
+        nan[k] |= lit & a.is_nan();
     };
     let (quads, wq) = (v.chunks_exact(4), w.chunks_exact(4));
     for (k, (&a, &b)) in quads.remainder().iter().zip(wq.remainder()).enumerate() {
@@ -412,7 +463,7 @@ fn lit_span(v: &[f64], w: &[f64]) -> Option<(f64, f64)> {
         l = if lo[k] < l { lo[k] } else { l };
         h = if hi[k] > h { hi[k] } else { h };
     }
-    (l <= h).then_some((l, h))
+    (l <= h && !nan.iter().any(|&x| x)).then_some((l, h))
 }
 
 impl Light for LuminaireLight {

@@ -34,28 +34,88 @@ const Q: [f64; 11] = [
 /// arguments; infinite arguments give NaN, NaN gives NaN.
 #[inline(always)]
 pub fn atan2(y: f64, x: f64) -> f64 {
-    let (ax, ay) = (x.abs(), y.abs());
-    let (mx, mn) = if ay > ax { (ay, ax) } else { (ax, ay) };
-    // One division for both branches of the reduction.
-    let big = mn > TAN_PI_8 * mx;
-    let (num, den) = if big { (mn - mx, mn + mx) } else { (mn, mx) };
-    let z = num / if mx > 0.0 { den } else { 1.0 };
-    let t = z * z;
-    let mut q = Q[10];
-    for &c in Q[..10].iter().rev() {
-        q = q * t + c;
+    let a = Atan2::reduce(y, x);
+    a.finish(a.num / a.den)
+}
+
+/// The range reduction of atan2(y, x), split from the polynomial so that a caller can form
+/// the quotient `num / den` itself (e.g. several quotients from one division):
+/// atan2(y, x) = `finish(num / den)`.
+#[derive(Clone, Copy, Debug)]
+pub struct Atan2 {
+    /// Numerator of the reduced argument z (|z| ≤ tan(π/8) when the quotient is exact).
+    pub num: f64,
+    /// Denominator of z: positive, 1 when x = y = 0.
+    pub den: f64,
+    big: bool,
+    swap: bool,
+    neg_x: bool,
+    y: f64,
+}
+
+impl Atan2 {
+    /// The reduction of atan2(y, x): z = num / den with |z| ≤ tan(π/8).
+    #[inline(always)]
+    pub fn reduce(y: f64, x: f64) -> Atan2 {
+        let (ax, ay) = (x.abs(), y.abs());
+        let swap = ay > ax;
+        let (mx, mn) = if swap { (ay, ax) } else { (ax, ay) };
+        // One division for both branches of the reduction.
+        let big = mn > TAN_PI_8 * mx;
+        let (num, den) = if big { (mn - mx, mn + mx) } else { (mn, mx) };
+        Atan2 {
+            num,
+            den: if mx > 0.0 { den } else { 1.0 },
+            big,
+            swap,
+            neg_x: x.is_sign_negative(),
+            y,
+        }
     }
-    let mut r = z + z * (t * q);
-    if big {
-        r += FRAC_PI_4;
+
+    /// atan2(y, x), rad, from the reduced argument `z` ≈ num / den (Q by Horner's rule:
+    /// [`atan2`]'s bits).
+    #[inline(always)]
+    pub fn finish(&self, z: f64) -> f64 {
+        let t = z * z;
+        let mut q = Q[10];
+        for &c in Q[..10].iter().rev() {
+            q = q * t + c;
+        }
+        self.unfold(z + z * (t * q))
     }
-    if ay > ax {
-        r = FRAC_PI_2 - r;
+
+    /// [`Self::finish`] with Q evaluated by Estrin's scheme (pairs of terms combined with
+    /// t², t⁴, t⁸: a dependency chain of 6 operations instead of Horner's 20, so a vector
+    /// loop is not held up by latency). Not the same bits as [`Self::finish`]; within a
+    /// few ulps of `f64::atan2` alike (tested).
+    #[inline(always)]
+    pub fn finish_estrin(&self, z: f64) -> f64 {
+        let t = z * z;
+        let (t2, pair) = (t * t, |k: usize| Q[k] + Q[k + 1] * t);
+        let t4 = t2 * t2;
+        let low = pair(0) + pair(2) * t2;
+        let mid = pair(4) + pair(6) * t2;
+        let high = pair(8) + Q[10] * t2;
+        let q = (low + mid * t4) + high * (t4 * t4);
+        self.unfold(z + z * (t * q))
     }
-    if x.is_sign_negative() {
-        r = PI - r;
+
+    /// The angle, rad, from the reduced angle `r` = atan z.
+    #[inline(always)]
+    fn unfold(&self, r: f64) -> f64 {
+        let mut r = r;
+        if self.big {
+            r += FRAC_PI_4;
+        }
+        if self.swap {
+            r = FRAC_PI_2 - r;
+        }
+        if self.neg_x {
+            r = PI - r;
+        }
+        r.copysign(self.y)
     }
-    r.copysign(y)
 }
 
 #[cfg(test)]
@@ -105,6 +165,32 @@ mod tests {
             "worst absolute difference {worst_abs:e}"
         );
         assert!(worst_ulps <= 4.0, "worst difference {worst_ulps} ulps");
+    }
+
+    /// The reduction with one division for both quotients and Estrin's polynomial, as the
+    /// luminaire kernel uses them, stays within a few ulps of `f64::atan2`.
+    #[test]
+    fn shared_division_and_estrin_match_std_atan2() {
+        let mut s = 0x2545_f491_4f6c_dd1d_u64;
+        let mut next = || {
+            s ^= s << 13;
+            s ^= s >> 7;
+            s ^= s << 17;
+            (s >> 11) as f64 / (1u64 << 53) as f64
+        };
+        let mut worst: f64 = 0.0;
+        for _ in 0..200_000 {
+            let (y1, x1) = (2.0 * next() - 1.0, 2.0 * next() - 1.0);
+            let (y2, x2) = (next() * 30.0, 10.0 * next() - 5.0);
+            let (a, b) = (Atan2::reduce(y1, x1), Atan2::reduce(y2, x2));
+            let inv = 1.0 / (a.den * b.den);
+            let ra = a.finish_estrin(a.num * b.den * inv);
+            let rb = b.finish_estrin(b.num * a.den * inv);
+            worst = worst
+                .max(ulps(ra, y1.atan2(x1)))
+                .max(ulps(rb, y2.atan2(x2)));
+        }
+        assert!(worst <= 8.0, "worst difference {worst} ulps");
     }
 
     #[test]

@@ -17,11 +17,11 @@
 //! part is under 1/16 of the source (cancellation), it is cut out of the source instead.
 
 use super::clip2d::{self, P2};
-use super::{pyramid, Occluders};
+use super::{edges, pyramid, Occluders};
 use crate::geometry::bvh::Triangle;
 use crate::geometry::polygon::clip_loop;
 use crate::geometry::{Frame, Polygon};
-use crate::light::lambert::loop_projected_solid_angle;
+use crate::light::lambert::{loop_projected_solid_angle, segment_term};
 use crate::light::PolygonLight;
 use glam::DVec3;
 
@@ -434,51 +434,121 @@ fn visible_with(
     let planes = pyramid(p, n, &src.rectangle(lo, hi));
     // Unit normal from p towards the source's plane.
     let ms = if side > 0.0 { -m } else { m };
-    let mut hits: Vec<(u32, Triangle)> = Vec::new();
-    // The BVH's conservative triangle test, then the exact one (clipping to the pyramid) only
-    // for triangles reaching within 1 % of the way from p to the source's plane: their
-    // shadows may project far out, where rounding could leave a false candidate a sliver in
-    // the source; the others' false candidates miss the source and have no part in it.
-    let near = |t: &Triangle| {
-        t.vertices()
-            .iter()
-            .any(|&q| (q - p).dot(ms) < 0.01 * h_plane)
-    };
-    let keep = |t: &Triangle| !near(t) || meets(&planes, t);
-    match cands {
-        Candidates::Bvh => occ.bvh.for_each_in(&planes, |id, t| {
-            if keep(t) {
-                hits.push((id as u32, *t));
+    let keep_planes = |t: &Triangle| !near_of(t, p, ms, h_plane) || meets(&planes, t);
+    WORK.with(|w| {
+        let w = &mut *w.borrow_mut();
+        w.hits.clear();
+        match cands {
+            Candidates::Bvh => occ.bvh.for_each_in(&planes, |id, t| {
+                if keep_planes(t) {
+                    w.hits.push((id as u32, *t));
+                }
+            }),
+            Candidates::Tile(list) => w.hits.extend(
+                list.iter()
+                    .filter(|(_, t)| !outside_one(&planes, t) && keep_planes(t))
+                    .copied(),
+            ),
+        }
+        let count = cast_shadows(occ, src, p, ms, h_plane, &w.hits, &mut w.shadows);
+        let shadows = &w.shadows[..count];
+        // A shadow projected far out (a triangle near p) has a part in the source whose
+        // rounding is of the projection's size: cut out as before then (the lit part's own
+        // rounding).
+        if difference && !w.hits.iter().any(|(_, t)| near_of(t, p, ms, h_plane)) {
+            if let [piece] = pieces.as_slice() {
+                if let Some(omega) = lit_by_edges(src, piece, shadows, p, n, &mut w.edges) {
+                    return Some(omega);
+                }
             }
-        }),
-        Candidates::Tile(list) => hits.extend(
-            list.iter()
-                .filter(|(_, t)| !outside_one(&planes, t) && keep(t))
-                .copied(),
-        ),
-    }
-    let mut shadows: Vec<Vec<P2>> = Vec::with_capacity(hits.len());
+            if let Some(omega) = lit_by_difference(src, &pieces, shadows, p, n) {
+                return Some(omega);
+            }
+        }
+        let pieces = cut_separated(pieces, shadows, src.min_area, max_pieces)?;
+        Some(solid_angle(src, &pieces, p, n))
+    })
+}
+
+/// Whether the triangle `t` reaches within 1 % of the way from `p` to the source's plane
+/// (`h_plane` along `ms`): the BVH's conservative triangle test is followed by the exact one
+/// (clipping to the pyramid) for such triangles: their shadows may project far out, where
+/// rounding could leave a false candidate a sliver in the source; the others' false
+/// candidates miss the source and have no part in it.
+fn near_of(t: &Triangle, p: DVec3, ms: DVec3, h_plane: f64) -> bool {
+    t.vertices()
+        .iter()
+        .any(|&q| (q - p).dot(ms) < 0.01 * h_plane)
+}
+
+/// Buffers of [`visible_with`] reused between receivers (per thread).
+#[derive(Default)]
+struct Work {
+    hits: Vec<(u32, Triangle)>,
+    /// The first ones in use: the shadows of the receiver at hand.
+    shadows: Vec<Vec<P2>>,
+    edges: edges::Scratch,
+}
+
+thread_local! {
+    static WORK: std::cell::RefCell<Work> = Default::default();
+}
+
+/// The shadows of `hits` (a quad's two triangles as one) into the first entries of `out`
+/// (their buffers reused); returns how many.
+fn cast_shadows(
+    occ: &Occluders,
+    src: &Source,
+    p: DVec3,
+    ms: DVec3,
+    h_plane: f64,
+    hits: &[(u32, Triangle)],
+    out: &mut Vec<Vec<P2>>,
+) -> usize {
+    let mut count = 0;
     for (k, (id, t)) in hits.iter().enumerate() {
         let partner = occ
             .partner(*id)
             .and_then(|q| hits.iter().position(|h| h.0 == q));
-        let s = match partner {
+        if out.len() == count {
+            out.push(Vec::with_capacity(8));
+        }
+        let cast = match partner {
             // Cast with its partner, as one quad.
             Some(j) if j < k => continue,
-            Some(j) => shadow(occ, src, p, ms, h_plane, t, &quad_of(t, &hits[j].1)),
-            None => shadow(occ, src, p, ms, h_plane, t, &t.vertices()),
+            Some(j) => shadow(
+                occ,
+                src,
+                p,
+                ms,
+                h_plane,
+                t,
+                &quad_of(t, &hits[j].1),
+                &mut out[count],
+            ),
+            None => shadow(occ, src, p, ms, h_plane, t, &t.vertices(), &mut out[count]),
         };
-        shadows.extend(s);
+        count += usize::from(cast);
     }
-    // A shadow projected far out (a triangle near p) has a part in the source whose rounding
-    // is of the projection's size: cut out as before then (the lit part's own rounding).
-    if difference && !hits.iter().any(|(_, t)| near(t)) {
-        if let Some(omega) = lit_by_difference(src, &pieces, &shadows, p, n) {
-            return Some(omega);
-        }
-    }
-    let pieces = cut_separated(pieces, &shadows, src.min_area, max_pieces)?;
-    Some(solid_angle(src, &pieces, p, n))
+    count
+}
+
+/// |Ω(piece ∖ ∪ shadows)|, sr, by the lit part's boundary ([`edges`]); `None` where that
+/// boundary is degenerate (the caller cuts then).
+fn lit_by_edges(
+    src: &Source,
+    piece: &[P2],
+    shadows: &[Vec<P2>],
+    p: DVec3,
+    n: DVec3,
+    scratch: &mut edges::Scratch,
+) -> Option<f64> {
+    let op = src.o - p;
+    let rel = |q: P2| op + src.frame.x * q[0] + src.frame.y * q[1];
+    let sum = edges::lit_boundary_sum(piece, shadows, scratch, |a, b| {
+        segment_term(rel(a), rel(b), n)
+    })?;
+    Some((-0.5 * sum).abs())
 }
 
 /// The lit part of a receiver's view of the source whose cancellation is bounded: below
@@ -617,37 +687,39 @@ fn shadow(
     h_plane: f64,
     t: &Triangle,
     vs: &[DVec3],
-) -> Option<Vec<P2>> {
+    out: &mut Vec<P2>,
+) -> bool {
     // Edge-on occluders (their plane through p) block nothing.
     let tn = (t.b - t.a).cross(t.c - t.a);
     let tl = tn.length();
     if tl == 0.0 || (p - t.a).dot(tn).abs() <= occ.eps * tl {
-        return None;
+        return false;
     }
     // Keep the part between p and the source's plane: ε·H ≤ h ≤ H (1 − 10⁻¹²).
     let h = |q: DVec3| (q - p).dot(ms);
     let near = 1e-9 * h_plane;
     let far = h_plane * (1.0 - 1e-12);
     let project = |q: DVec3| src.to2(p + (q - p) * (h_plane / h(q)));
-    let mut proj: Vec<P2> = if vs.iter().all(|&q| h(q) - near >= 0.0 && far - h(q) >= 0.0) {
+    out.clear();
+    if vs.iter().all(|&q| h(q) - near >= 0.0 && far - h(q) >= 0.0) {
         // Wholly between: what the clipping below leaves unchanged.
-        vs.iter().map(|&q| project(q)).collect()
+        out.extend(vs.iter().map(|&q| project(q)));
     } else {
         let part = clip_loop(vs, |q| h(q) - near);
         let part = clip_loop(&part, |q| far - h(q));
         if part.len() < 3 {
-            return None;
+            return false;
         }
-        part.iter().map(|&q| project(q)).collect()
-    };
-    let a = clip2d::twice_area(&proj);
+        out.extend(part.iter().map(|&q| project(q)));
+    }
+    let a = clip2d::twice_area(out);
     if a.abs() <= src.min_area {
-        return None;
+        return false;
     }
     if a < 0.0 {
-        proj.reverse();
+        out.reverse();
     }
-    Some(proj)
+    true
 }
 
 /// [`cut`] that first tests each shadow against each piece it may overlap for separation by
@@ -928,6 +1000,52 @@ mod tests {
             shadowed += compare(&occ, &light, &row, n);
         }
         assert!(shadowed > 500, "{shadowed} shadowed receivers compared");
+    }
+
+    /// On shadow100 (no occluder shares an edge line with another) the lit part is taken by
+    /// its boundary ([`lit_by_edges`]) at every shadowed receiver, within 10⁻¹² of the cut.
+    #[test]
+    fn shadow100_goes_by_edges() {
+        let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
+            .join("../../bench/scenes/shadow100.toml");
+        let scene = crate::scene::load(&path).unwrap();
+        let occ = scene.occluders().expect("the scene has occluders");
+        let light = scene.lights[0].light.as_polygon().expect("a polygon light");
+        let src = Source::new(light.polygon(), light.triangles());
+        let g = &scene.grids[0];
+        let n = g.normal();
+        let (mut by_edges, mut given_up) = (0, 0);
+        for j in (0..g.n2).step_by(17) {
+            for i in (0..g.n1).step_by(5) {
+                let p = g.point(i, j);
+                let pieces = src.horizon_pieces(p, n);
+                let (lo, hi) = clip2d::bbox(&pieces[0]);
+                let planes = pyramid(p, n, &src.rectangle(lo, hi));
+                let mut hits = Vec::new();
+                occ.bvh
+                    .for_each_in(&planes, |id, t| hits.push((id as u32, *t)));
+                let side = (p - src.o).dot(src.poly.normal());
+                let ms = if side > 0.0 {
+                    -src.poly.normal()
+                } else {
+                    src.poly.normal()
+                };
+                let mut shadows = Vec::new();
+                let k = cast_shadows(&occ, &src, p, ms, side.abs(), &hits, &mut shadows);
+                if k == 0 {
+                    continue;
+                }
+                let mut scratch = edges::Scratch::default();
+                match lit_by_edges(&src, &pieces[0], &shadows[..k], p, n, &mut scratch) {
+                    Some(_) => by_edges += 1,
+                    None => given_up += 1,
+                }
+            }
+        }
+        assert!(
+            given_up == 0 && by_edges > 300,
+            "{by_edges} by edges, {given_up} given up"
+        );
     }
 
     #[test]

@@ -39,6 +39,7 @@
 //! and skipped.
 
 mod clip2d;
+mod edges;
 mod exact;
 mod sampled;
 mod sky;

@@ -300,7 +300,9 @@ impl Sky {
     fn unnormalised(&self, w: DVec3) -> f64 {
         let cz = w.z.clamp(0.0, 1.0);
         let cos_chi = w.dot(self.sun).clamp(-1.0, 1.0);
-        let chi = cos_chi.acos();
+        // The angle to the sun only where the model uses it (acos is most of an overcast
+        // sky's quadrature otherwise).
+        let chi = || cos_chi.acos();
         let [a, b, c, d, e] = self.params;
         let grad = |cz: f64| {
             if cz <= 0.0 {
@@ -313,7 +315,7 @@ impl Sky {
             SkyModel::Uniform => 1.0,
             SkyModel::CieOvercast => (1.0 + 2.0 * cz) / 3.0,
             SkyModel::CieClear => {
-                (0.91 + 10.0 * (-3.0 * chi).exp() + 0.45 * cos_chi * cos_chi)
+                (0.91 + 10.0 * (-3.0 * chi()).exp() + 0.45 * cos_chi * cos_chi)
                     * if cz > 0.0 {
                         1.0 - (-0.32 / cz).exp()
                     } else {
@@ -321,11 +323,12 @@ impl Sky {
                     }
             }
             SkyModel::Cie(_) => {
-                let f = 1.0 + c * ((d * chi).exp() - (d * FRAC_PI_2).exp()) + e * cos_chi * cos_chi;
+                let f =
+                    1.0 + c * ((d * chi()).exp() - (d * FRAC_PI_2).exp()) + e * cos_chi * cos_chi;
                 f * grad(cz)
             }
             SkyModel::Perez { .. } => {
-                let f = 1.0 + c * (d * chi).exp() + e * cos_chi * cos_chi;
+                let f = 1.0 + c * (d * chi()).exp() + e * cos_chi * cos_chi;
                 (f * grad(cz)).max(0.0)
             }
         }

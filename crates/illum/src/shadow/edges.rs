@@ -24,9 +24,9 @@ const GAP: f64 = 1e-13;
 /// Buffers reused between receivers.
 #[derive(Default)]
 pub(super) struct Scratch {
-    /// Per polygon (the piece first, then the shadows): its first line in `lines`, its
-    /// bounding box.
-    polys: Vec<(usize, P2, P2)>,
+    /// Per polygon (the piece first, then the shadows that meet its box): its first line
+    /// in `lines`, its bounding box, which it is (0 the piece, k the shadow k − 1).
+    polys: Vec<(usize, P2, P2, usize)>,
     /// The polygons' edge lines as unit-normal k (k₀ + k₁ a + k₂ b ≥ 0 inside, m).
     lines: Vec<[f64; 3]>,
     /// Covered intervals of the edge at hand (parameters along it).
@@ -52,22 +52,37 @@ pub(super) fn lit_boundary_sum(
         gap: GAP * size,
     };
     geo.prepare(piece, shadows, scratch)?;
-    let verts = |i: usize| -> &[P2] {
-        if i == 0 {
-            piece
-        } else {
-            &shadows[i - 1]
-        }
-    };
+    let polys = Polys { piece, shadows };
     let mut sum = 0.0;
-    for i in 0..=shadows.len() {
-        let v = verts(i);
+    for i in 0..scratch.polys.len() {
+        let v = polys.of(scratch.polys[i].3);
         for e in 0..v.len() {
             let (a, b) = (v[e], v[(e + 1) % v.len()]);
-            sum += geo.edge_sum(i, a, b, &verts, scratch, &mut term).ok()?;
+            sum += geo.edge_sum(i, a, b, &polys, scratch, &mut term).ok()?;
         }
     }
     Some(sum)
+}
+
+/// The piece and the shadows, by the index `Scratch::polys` gives (0 the piece).
+struct Polys<'a> {
+    piece: &'a [P2],
+    shadows: &'a [Vec<P2>],
+}
+
+impl<'a> Polys<'a> {
+    fn of(&self, which: usize) -> &'a [P2] {
+        if which == 0 {
+            self.piece
+        } else {
+            &self.shadows[which - 1]
+        }
+    }
+}
+
+/// Whether the boxes (lo, hi) meet, touching included.
+fn boxes_meet(alo: P2, ahi: P2, blo: P2, bhi: P2) -> bool {
+    alo[0] <= bhi[0] && blo[0] <= ahi[0] && alo[1] <= bhi[1] && blo[1] <= ahi[1]
 }
 
 /// Whether the polygon `v` has the edge `a`→`b` (the same bits).
@@ -82,17 +97,24 @@ struct Geometry {
 }
 
 impl Geometry {
-    /// Fills `scratch` with the polygons' lines and boxes; `None` for an edge too short.
+    /// Fills `scratch` with the piece's and the shadows' lines and boxes, the shadows whose
+    /// box misses the piece's left out (no part of the boundary, nothing to cover there);
+    /// `None` for an edge too short.
     fn prepare(&self, piece: &[P2], shadows: &[Vec<P2>], s: &mut Scratch) -> Option<()> {
         s.polys.clear();
         s.lines.clear();
-        for v in std::iter::once(piece).chain(shadows.iter().map(|q| q.as_slice())) {
+        let (plo, phi) = clip2d::bbox(piece);
+        let all = std::iter::once(piece).chain(shadows.iter().map(|q| q.as_slice()));
+        for (which, v) in all.enumerate() {
             let (lo, hi) = clip2d::bbox(v);
-            s.polys.push((s.lines.len(), lo, hi));
+            if which > 0 && !boxes_meet(lo, hi, plo, phi) {
+                continue;
+            }
+            s.polys.push((s.lines.len(), lo, hi, which));
             for e in 0..v.len() {
                 let (a, b) = (v[e], v[(e + 1) % v.len()]);
                 let (dx, dy) = (b[0] - a[0], b[1] - a[1]);
-                let len = dx.hypot(dy);
+                let len = (dx * dx + dy * dy).sqrt();
                 if !(len > self.tol) {
                     return None;
                 }
@@ -105,19 +127,19 @@ impl Geometry {
 
     /// The terms of the parts of polygon `i`'s edge `a`→`b` on the lit part's boundary: the
     /// piece's edges (i = 0) as they run, a shadow's reversed and only within the piece.
-    fn edge_sum<'v>(
+    fn edge_sum(
         &self,
         i: usize,
         a: P2,
         b: P2,
-        verts: &impl Fn(usize) -> &'v [P2],
+        polys: &Polys,
         s: &mut Scratch,
         term: &mut impl FnMut(P2, P2) -> f64,
     ) -> Result<f64, Degenerate> {
         let (t0, t1) = if i == 0 {
             (0.0, 1.0)
         } else {
-            match self.inside(a, b, s, 0, verts(0).len())? {
+            match self.inside(a, b, s, 0, polys.piece.len())? {
                 Some(t) => t,
                 None => return Ok(0.0),
             }
@@ -128,12 +150,11 @@ impl Geometry {
         );
         s.cover.clear();
         for j in 1..s.polys.len() {
-            let (first, lo, hi) = s.polys[j];
-            if j == i || !(elo[0] <= hi[0] && lo[0] <= ehi[0] && elo[1] <= hi[1] && lo[1] <= ehi[1])
-            {
+            let (first, lo, hi, which) = s.polys[j];
+            if j == i || !boxes_meet(elo, ehi, lo, hi) {
                 continue;
             }
-            let vj = verts(j);
+            let vj = polys.of(which);
             if i > 0 && has_edge(vj, b, a) {
                 // Shared with a shadow on its other side (two triangles of a mesh): inside
                 // their union, no part of the boundary.
@@ -143,7 +164,7 @@ impl Geometry {
                 s.cover.push(c);
             }
         }
-        let len = (b[0] - a[0]).hypot(b[1] - a[1]);
+        let len = ((b[0] - a[0]).powi(2) + (b[1] - a[1]).powi(2)).sqrt();
         let gap = self.gap / len;
         let at = |t: f64| -> P2 {
             if t == 0.0 {

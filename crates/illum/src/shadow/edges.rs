@@ -115,7 +115,7 @@ impl Geometry {
                 let (a, b) = (v[e], v[(e + 1) % v.len()]);
                 let (dx, dy) = (b[0] - a[0], b[1] - a[1]);
                 let len = (dx * dx + dy * dy).sqrt();
-                if !(len > self.tol) {
+                if len.is_nan() || len <= self.tol {
                     return None;
                 }
                 let (nx, ny) = (-dy / len, dx / len);

@@ -677,8 +677,9 @@ fn solid_angle(src: &Source, pieces: &[Vec<P2>], p: DVec3, n: DVec3) -> f64 {
 
 /// The shadow of the occluder `vs` (the triangle `t`, or the convex quad of `t` and its
 /// partner) seen from `p` in the source's plane (at distance `h_plane` along the unit normal
-/// `ms` from p), counter-clockwise; `None` when it casts none (edge-on, not between p and
-/// the plane, or a sliver).
+/// `ms` from p), counter-clockwise, into `out`; false when it casts none (edge-on, not
+/// between p and the plane, or a sliver).
+#[allow(clippy::too_many_arguments)]
 fn shadow(
     occ: &Occluders,
     src: &Source,

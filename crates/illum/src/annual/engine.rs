@@ -208,8 +208,16 @@ pub fn prepare(
     if scene.interreflection() {
         if let Some(occ) = &prepared.occ {
             progress.stage("interreflection");
-            let t = Transfer::new(
+            // The panes reflect the room's light too (radiosity::pane_reflectors).
+            let panes = crate::radiosity::pane_reflectors(
+                scene
+                    .surfaces
+                    .iter()
+                    .filter_map(|s| Some((s.name.as_str(), s.faces.as_slice(), s.glazing?))),
+            );
+            let t = Transfer::with_panes(
                 &scene.reflecting_surfaces(),
+                panes,
                 occ,
                 &scene.calc.radiosity,
                 progress,
@@ -266,6 +274,10 @@ impl AnnualPrepared {
             .map(|p| {
                 let (x, n) = (p.centroid(), p.normal);
                 let mut row = vec![0.0; basis];
+                if t.on_pane(p) {
+                    progress.tick(1);
+                    return Ok(row); // a pane reflects only the other patches' light
+                }
                 let g = sky_and_ground(occ, &l.indirect, x, n, self.max_pieces, &mut row[..ki])?;
                 row[ki] = g;
                 sun_nodes(occ, &l.sun.dirs, x, n, &mut row[ki + 1..]);

@@ -79,6 +79,37 @@ impl Glazing {
         }
     }
 
+    /// The pane's reflectance R(θ) for light at `cos_theta` = |cos θ| to its normal, the same
+    /// slab as τ(θ) (either side): ½ Σ_{s,p} r + (1 − r)² r t^(2/cos θ′) / (1 − r² t^(2/cos θ′))
+    /// (Born & Wolf §1.5; Radiance's `glass` reflects by it too); 0.065 at normal incidence
+    /// for τₙ = 0.7. A τₙ above T(0) (no absorption) scales the clear slab's 1 − T(θ) by
+    /// (1 − τₙ)/(1 − T(0)), so an opening (τₙ = 1) reflects nothing.
+    pub fn reflectance(&self, cos_theta: f64) -> f64 {
+        let c = cos_theta.abs().min(1.0);
+        match self.internal_transmittance() {
+            Some(t) => slab_reflectance(c.max(1e-12), t),
+            None => {
+                let clear = slab_transmittance(1.0);
+                (1.0 - slab_transmittance(c)) * (1.0 - self.tau_normal) / (1.0 - clear)
+            }
+        }
+    }
+
+    /// The hemispherical reflectance ∫ R(θ) 2 cos θ sin θ dθ: the share of light arriving
+    /// from a uniform (diffuse) hemisphere that the pane reflects (0.125 for τₙ = 0.7).
+    /// ∫₀¹ R(c) 2c dc by the midpoint rule in c = cos θ over 2000 intervals (R is smooth
+    /// in c: error ~10⁻⁷).
+    pub fn hemispherical_reflectance(&self) -> f64 {
+        const N: usize = 2000;
+        (0..N)
+            .map(|k| {
+                let c = (k as f64 + 0.5) / N as f64;
+                2.0 * c * self.reflectance(c)
+            })
+            .sum::<f64>()
+            / N as f64
+    }
+
     /// The internal transmittance t at normal incidence that gives τₙ (see the module doc),
     /// or `None` when τₙ ≥ T(0), the clear pane's value (no absorption).
     pub fn internal_transmittance(&self) -> Option<f64> {
@@ -99,6 +130,18 @@ fn absorbing_slab(c: f64, t: f64) -> f64 {
     let rp = ((ct - n * c) / (ct + n * c)).powi(2);
     let tp = t.powf(1.0 / ct);
     let one = |r: f64| (1.0 - r).powi(2) * tp / (1.0 - r * r * tp * tp);
+    0.5 * (one(rs) + one(rp))
+}
+
+/// The absorbing slab's reflectance at incidence cos θ = `c` (0 < c ≤ 1), unpolarised, of
+/// internal transmittance `t` at normal incidence.
+fn slab_reflectance(c: f64, t: f64) -> f64 {
+    let n = GLASS_INDEX;
+    let ct = (1.0 - (1.0 - c * c) / (n * n)).sqrt();
+    let rs = ((c - n * ct) / (c + n * ct)).powi(2);
+    let rp = ((ct - n * c) / (ct + n * c)).powi(2);
+    let tp2 = t.powf(2.0 / ct);
+    let one = |r: f64| r + (1.0 - r).powi(2) * r * tp2 / (1.0 - r * r * tp2);
     0.5 * (one(rs) + one(rp))
 }
 
@@ -290,6 +333,17 @@ const CONE_MARGIN: f64 = 1e-7;
 /// neither could be shown (`None`).
 fn cone_meets_pane(v: &[DVec3], n: DVec3, o: DVec3, dirs: &[DVec3], t_min: f64) -> Option<bool> {
     let h = n.dot(v[0] - o);
+    // Every ray of the cone leaves the pane's plane behind (or starts on it, strictly to one
+    // side): none crosses it beyond t_min > 0 (a patch lying on a pane, say).
+    let nds = dirs.iter().map(|d| n.dot(*d));
+    let away = if h == 0.0 {
+        nds.clone().all(|x| x > 0.0) || nds.clone().all(|x| x < 0.0)
+    } else {
+        nds.clone().all(|x| h * x <= 0.0)
+    };
+    if away && t_min > 0.0 {
+        return Some(false);
+    }
     // The plane through the origin, or so near it that t_min matters: undecided.
     let reach = v.iter().map(|q| (*q - o).length()).fold(0.0, f64::max);
     if h.abs() <= 4.0 * t_min.max(1e-12 * reach) {

@@ -29,6 +29,8 @@ pub struct Transfer {
     opt: RadiosityOptions,
     /// LU factors of I − F W, up to `DENSE_MAX_PATCHES` patches.
     dense: Option<Dense>,
+    /// The surfaces from this index on are panes ([`Transfer::with_panes`]).
+    first_pane: usize,
 }
 
 impl std::fmt::Debug for Transfer {
@@ -79,7 +81,29 @@ impl Transfer {
             coarse,
             opt: *opt,
             dense,
+            first_pane: surfaces.len(),
         })
+    }
+
+    /// [`Transfer::new`] of `surfaces` and the panes' reflectors `panes`
+    /// ([`pane_reflectors`]), whose patches [`Transfer::on_pane`] tells apart.
+    pub fn with_panes(
+        surfaces: &[ReflectingSurface],
+        panes: Vec<ReflectingSurface>,
+        occ: &Occluders,
+        opt: &RadiosityOptions,
+        progress: &dyn Progress,
+    ) -> Result<Transfer, RadiosityError> {
+        let first = surfaces.len();
+        let all: Vec<ReflectingSurface> = surfaces.iter().cloned().chain(panes).collect();
+        let mut t = Transfer::new(&all, occ, opt, progress)?;
+        t.first_pane = first;
+        Ok(t)
+    }
+
+    /// Whether `patch` (one of [`Transfer::patches`]) lies on a pane.
+    pub fn on_pane(&self, patch: &Patch) -> bool {
+        patch.surface >= self.first_pane
     }
 
     fn system<'a>(&'a self, direct: &'a [f64]) -> System<'a> {
@@ -178,6 +202,38 @@ impl Transfer {
         }
         f
     }
+}
+
+/// Panes as reflecting surfaces of the interreflection: each pane (`name`, its planar faces
+/// and glazing) reflects on both sides, as a diffuse surface of its glass's hemispherical
+/// reflectance ([`crate::glazing::Glazing::hemispherical_reflectance`], 0.125 for τₙ = 0.7),
+/// the light that reaches it from the room's surfaces (the light that comes through it is
+/// τ(θ), as before). Radiance's `glass` reflects this light (specularly); a room whose
+/// window does not reflect loses it. The annual engine gives these patches no direct light
+/// of their own ([`Transfer::on_pane`]): a pane reflects the light of the other patches,
+/// not the sky, ground or sun that reach it straight (outside, that light leaves the room;
+/// inside, it could only come through another pane).
+pub fn pane_reflectors<'a>(
+    panes: impl IntoIterator<
+        Item = (
+            &'a str,
+            &'a [crate::geometry::Polygon],
+            crate::glazing::Glazing,
+        ),
+    >,
+) -> Vec<ReflectingSurface> {
+    panes
+        .into_iter()
+        .map(|(name, faces, g)| {
+            let r = g.hemispherical_reflectance();
+            ReflectingSurface {
+                name: name.to_string(),
+                faces: faces.to_vec(),
+                reflectance: [r, r],
+                back_visible: true,
+            }
+        })
+        .collect()
 }
 
 /// The LU factors (partial pivoting) of the dense row-major matrix I − F W.

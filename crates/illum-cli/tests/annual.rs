@@ -37,6 +37,9 @@ fn example_summary_json_and_files() {
         t.contains("8760 hours") && t.contains("3650 occupied"),
         "{t}"
     );
+    // The example shades its grid (LM-83) and has a point: the summary says the point is
+    // shaded on its own, so its brighter figures are not read as the grid's.
+    assert!(t.contains("each point is its own shading group"), "{t}");
     let j: serde_json::Value = serde_json::from_slice(&std::fs::read(&json_path).unwrap()).unwrap();
     let g = &j["grids"][0];
     assert_eq!(g["name"], "workplane");

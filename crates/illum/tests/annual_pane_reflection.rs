@@ -2,6 +2,8 @@
 //! (`radiosity::pane_reflectors`): the slab's R(θ) against Radiance's `glass` and the
 //! lossless slab's closed form, its hemispherical value, and the surfaces it makes.
 
+mod common;
+
 use illum::glazing::Glazing;
 
 /// R(θ) of a τₙ = 0.7 pane against Radiance's `glass` of the same normal transmittance
@@ -69,10 +71,61 @@ fn panes_become_two_sided_reflectors() {
     .unwrap();
     let g = Glazing::new(0.7).unwrap();
     let faces = [face];
-    let s = illum::radiosity::pane_reflectors([("window", &faces[..], g)]);
+    let s = illum::radiosity::pane_reflectors([("window", &faces[..], g)], &[]);
     assert_eq!(s.len(), 1);
     let r = g.hemispherical_reflectance();
     assert_eq!(s[0].reflectance, [r, r]);
     assert!(s[0].back_visible);
     assert_eq!(s[0].faces.len(), 1);
+}
+
+fn quad(a: [f64; 3], b: [f64; 3], c: [f64; 3], d: [f64; 3]) -> illum::geometry::Polygon {
+    illum::geometry::Polygon::new([a, b, c, d].map(glam::DVec3::from).to_vec()).unwrap()
+}
+
+/// Only a pane that bounds the room reflects: a window in the wall's plane does, a pane with
+/// the room's surfaces on both sides (a partition) does not — light between patches crosses
+/// panes unattenuated, so its reflection would add light that is not there.
+#[test]
+fn only_panes_in_the_envelope_reflect() {
+    let g = Glazing::new(0.7).unwrap();
+    let floor = quad([0., 0., 0.], [4., 0., 0.], [4., 6., 0.], [0., 6., 0.]);
+    let back = quad([0., 6., 0.], [4., 6., 0.], [4., 6., 3.], [0., 6., 3.]);
+    let front_wall = quad([0., 0., 2.], [4., 0., 2.], [4., 0., 3.], [0., 0., 3.]);
+    let room = [illum::radiosity::ReflectingSurface {
+        name: "room".into(),
+        faces: vec![floor, back, front_wall],
+        reflectance: [0.5, 0.5],
+        back_visible: false,
+    }];
+    let window = [quad([0., 0., 0.], [4., 0., 0.], [4., 0., 2.], [0., 0., 2.])];
+    let partition = [quad([0., 3., 0.], [4., 3., 0.], [4., 3., 3.], [0., 3., 3.])];
+    let kept = illum::radiosity::pane_reflectors(
+        [("window", &window[..], g), ("partition", &partition[..], g)],
+        &room,
+    );
+    let names: Vec<&str> = kept.iter().map(|s| s.name.as_str()).collect();
+    assert_eq!(names, ["window"]);
+}
+
+/// The review's glass case inside examples/annual.toml's room: before the envelope rule its
+/// faces reflected on top of passing the light whole, and the enclosure check refused the
+/// scene ("absorb only -1.9e-1 of the light"). Now it runs, and the case adds no patches.
+#[test]
+fn a_glass_case_inside_the_room_adds_no_reflecting_patches() {
+    let text = std::fs::read_to_string(concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/../../examples/annual.toml"
+    ))
+    .unwrap();
+    let case =
+        "\n[[box]]\nname = \"case\"\nmin = [1.0, 2.0, 1.0]\nmax = [3.0, 4.0, 2.5]\ntau = 0.7\n";
+    let w = common::weather(6, 600.0, 120.0);
+    let o = illum::annual::AnnualOptions::default();
+    let silent = illum::progress::Silent;
+    let plain = illum::annual::prepare(&common::parse(&text), &w, &o, &silent).unwrap();
+    let cased = illum::annual::prepare(&common::parse(&(text + case)), &w, &o, &silent)
+        .expect("a glass case inside the room is a valid scene");
+    assert!(plain.patch_count() > 0);
+    assert_eq!(cased.patch_count(), plain.patch_count());
 }

@@ -387,8 +387,12 @@ fn wea_signs_are_converted_and_hours_are_instants() {
     );
     // The same from an EPW-like (east-positive) longitude: a probable sign mistake is warned.
     let w = wea::parse(&one_day_wea("-105.18", "105", "1"), p, 2001).unwrap();
+    // The warning names the longitude's line and quotes both as the file writes them (west
+    // positive), not converted to east positive.
     assert!(
-        matches!(&w.warnings[..], [Warning::Suspicious { line: 4, .. }]),
+        matches!(&w.warnings[..], [Warning::Suspicious { line: 3, message, .. }]
+            if message.contains("time_zone (105.0°)") && message.contains("longitude (-105.18°)")
+                && message.contains("west positive")),
         "{:?}",
         w.warnings
     );

@@ -208,20 +208,17 @@ pub fn prepare(
     if scene.interreflection() {
         if let Some(occ) = &prepared.occ {
             progress.stage("interreflection");
-            // The panes reflect the room's light too (radiosity::pane_reflectors).
+            // The panes in the envelope reflect the room's light too
+            // (radiosity::pane_reflectors).
+            let room = scene.reflecting_surfaces();
             let panes = crate::radiosity::pane_reflectors(
                 scene
                     .surfaces
                     .iter()
                     .filter_map(|s| Some((s.name.as_str(), s.faces.as_slice(), s.glazing?))),
+                &room,
             );
-            let t = Transfer::with_panes(
-                &scene.reflecting_surfaces(),
-                panes,
-                occ,
-                &scene.calc.radiosity,
-                progress,
-            )?;
+            let t = Transfer::with_panes(&room, panes, occ, &scene.calc.radiosity, progress)?;
             prepared.indirect = Some(prepared.solve_basis(t, progress)?);
         }
     }

@@ -103,7 +103,8 @@ impl AnnualOptions {
         let sky = self.indirect_sky.rings;
         if n < sky {
             Some(format!(
-                "{n} rings are coarser than the {sky} of indirect_sky_rings, which the interreflected sun uses without this key: the sun's interreflected light is less accurate (on examples/annual.toml 1 ring lowers the sDA from 47.9 to 41.7 %); use at least {sky}, or leave the key out"
+                "{n} ring{} coarser than the {sky} of indirect_sky_rings, which the interreflected sun uses without this key: the sun's interreflected light is less accurate (on examples/annual.toml 1 ring lowers the sDA from 47.9 to 41.7 %); use at least {sky}, or leave the key out",
+                if n == 1 { " is" } else { "s are" }
             ))
         } else if n > SUN_RINGS_COSTLY {
             Some(format!(

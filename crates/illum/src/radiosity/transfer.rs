@@ -213,6 +213,12 @@ impl Transfer {
 /// of their own ([`Transfer::on_pane`]): a pane reflects the light of the other patches,
 /// not the sky, ground or sun that reach it straight (outside, that light leaves the room;
 /// inside, it could only come through another pane).
+///
+/// Only panes that bound the room reflect: those with every reflecting surface of `room` on
+/// one side of each of their faces' planes (a window in the envelope). Light between patches
+/// is not attenuated by panes in between, so a pane with patches on both sides (a glass case,
+/// a partition) would pass that light whole and reflect it as well, creating light; such a
+/// pane keeps no patches, as in `illum calc`.
 pub fn pane_reflectors<'a>(
     panes: impl IntoIterator<
         Item = (
@@ -221,9 +227,11 @@ pub fn pane_reflectors<'a>(
             crate::glazing::Glazing,
         ),
     >,
+    room: &[ReflectingSurface],
 ) -> Vec<ReflectingSurface> {
     panes
         .into_iter()
+        .filter(|(_, faces, _)| bounds_the_room(faces, room))
         .map(|(name, faces, g)| {
             let r = g.hemispherical_reflectance();
             ReflectingSurface {
@@ -234,6 +242,28 @@ pub fn pane_reflectors<'a>(
             }
         })
         .collect()
+}
+
+/// Whether every vertex of `room`'s faces lies on one side (or in the plane, within
+/// 1e-9 of the scene's size) of each of `faces`' planes.
+fn bounds_the_room(faces: &[crate::geometry::Polygon], room: &[ReflectingSurface]) -> bool {
+    let vertices = || {
+        room.iter()
+            .flat_map(|s| &s.faces)
+            .flat_map(|f| f.vertices())
+    };
+    let size = vertices().fold(1.0_f64, |m, v| m.max(v.abs().max_element()));
+    let eps = 1e-9 * size;
+    faces.iter().all(|f| {
+        let (n, p0) = (f.normal(), f.vertices()[0]);
+        let (mut front, mut back) = (false, false);
+        for v in vertices() {
+            let d = n.dot(*v - p0);
+            front |= d > eps;
+            back |= d < -eps;
+        }
+        !(front && back)
+    })
 }
 
 /// The LU factors (partial pivoting) of the dense row-major matrix I − F W.

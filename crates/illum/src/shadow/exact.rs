@@ -1004,7 +1004,8 @@ mod tests {
     }
 
     /// On shadow100 (no occluder shares an edge line with another) the lit part is taken by
-    /// its boundary ([`lit_by_edges`]) at every shadowed receiver, within 10⁻¹² of the cut.
+    /// its boundary ([`lit_by_edges`]) at every shadowed receiver: this test checks the path
+    /// is taken; the values (within 10⁻¹² of the cut) are compared by the test above.
     #[test]
     fn shadow100_goes_by_edges() {
         let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR"))

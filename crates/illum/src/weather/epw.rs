@@ -179,7 +179,7 @@ pub fn parse(text: &str, path: &Path) -> Result<Weather, FileError> {
         ));
     }
     let mut warnings = tally.into_warnings();
-    warnings.extend(site.meridian_warning(header.location_line));
+    warnings.extend(site.meridian_warning(header.location_line, false));
     Ok(Weather {
         site,
         records,

@@ -102,17 +102,33 @@ impl Site {
     }
 
     /// A warning when the time zone's meridian is more than 30° from the longitude (as
-    /// Radiance's `gendaymtx` warns): usually a sign mistake.
-    fn meridian_warning(&self, line: usize) -> Option<Warning> {
+    /// Radiance's `gendaymtx` warns): usually a sign mistake. `west_positive`: the file gives
+    /// both west positive (a `.wea`), and the message quotes them as the file writes them.
+    fn meridian_warning(&self, line: usize, west_positive: bool) -> Option<Warning> {
         let d = self.longitude_deg - self.standard_meridian_deg();
+        let (sign, keys, convention) = if west_positive {
+            (
+                -1.0,
+                ("time_zone", "longitude"),
+                "a .wea gives both in degrees west positive",
+            )
+        } else {
+            (
+                1.0,
+                ("time zone's meridian", "longitude"),
+                "EPW: east positive",
+            )
+        };
         (d.abs() > 30.0).then(|| Warning::Suspicious {
             line,
-            field: "time zone".into(),
+            field: "longitude / time zone".into(),
             message: format!(
-                "the time zone's meridian ({:.1}°) is {:.1}° from the longitude ({:.2}°): check the signs (east positive)",
-                self.standard_meridian_deg(),
+                "the {} ({:.1}°) is {:.1}° from the {} ({:.2}°): check the signs ({convention})",
+                keys.0,
+                sign * self.standard_meridian_deg(),
                 d.abs(),
-                self.longitude_deg
+                keys.1,
+                sign * self.longitude_deg
             ),
         })
     }

@@ -130,7 +130,7 @@ pub fn parse(text: &str, path: &Path, year: i32) -> Result<Weather, FileError> {
         return Err(FileError::whole(path, "no records after the header"));
     }
     set_intervals(&mut records);
-    let warnings = site.meridian_warning(get(3).0).into_iter().collect();
+    let warnings = site.meridian_warning(get(2).0, true).into_iter().collect();
     Ok(Weather {
         site,
         records,

@@ -73,10 +73,14 @@ fn map_title(suffix: &str, what: &str, o: &illum::annual::Options, unit: &str) -
 fn ase_mark(kept: &[f64], o: &illum::annual::Options) -> (String, String) {
     let limit = fixed(o.ase_hours, 0);
     let over = kept.iter().filter(|&&h| h > o.ase_hours).count();
-    let note = format!(
-        "black dashed line: {limit} h, the ASE limit; black dots: the {over} of {} sensors with more than {limit} h (those ASE counts)",
-        kept.len()
-    );
+    let dots = match over {
+        0 => format!("no sensor of {} has more than {limit} h", kept.len()),
+        _ => format!(
+            "black dots: the {over} of {} sensors with more than {limit} h (those ASE counts)",
+            kept.len()
+        ),
+    };
+    let note = format!("black dashed line: {limit} h, the ASE limit; {dots}");
     (format!("{limit} h"), note)
 }
 

@@ -127,6 +127,12 @@ pub fn summary(r: &AnnualResults) -> String {
             r.unit
         );
     }
+    if r.options.shading.is_some() && !r.points.is_empty() {
+        let _ = writeln!(
+            t,
+            "(each point is its own shading group: its blinds close only in the hours its own sensor gets direct sun, not with a grid's, so a point beside a shaded grid can read brighter)"
+        );
+    }
     for g in r.grids.iter().filter(|g| g.shaded_hours > 0) {
         let _ = writeln!(
             t,

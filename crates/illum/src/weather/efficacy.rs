@@ -221,6 +221,28 @@ pub fn illuminance(ghi_w_m2: f64, dni_w_m2: f64, dhi_w_m2: f64, c: &SkyCondition
 /// every hour.
 pub const DEFAULT_PRECIPITABLE_WATER_CM: f64 = 2.0;
 
+/// The record's precipitable water (cm; from its dew point, else
+/// [`DEFAULT_PRECIPITABLE_WATER_CM`]) and extraterrestrial normal irradiance (W/m²; the
+/// file's, else by the day of the year).
+///
+/// ```
+/// use illum::weather::HourRecord;
+/// let r = HourRecord::empty(1, 2001, 6, 21, 12);
+/// let (w_cm, i0_w_m2) = illum::weather::efficacy::atmosphere(&r);
+/// assert_eq!(w_cm, 2.0);
+/// assert!((1300.0..1340.0).contains(&i0_w_m2));
+/// ```
+pub fn atmosphere(r: &HourRecord) -> (f64, f64) {
+    let w = r
+        .dew_point_c
+        .map_or(DEFAULT_PRECIPITABLE_WATER_CM, precipitable_water_cm);
+    let i0 = r
+        .extraterrestrial_dni_w_m2
+        .filter(|&v| v > 0.0)
+        .unwrap_or_else(|| extraterrestrial_normal_irradiance_w_m2(r.day_of_year()));
+    (w, i0)
+}
+
 /// The model's illuminances for a weather record with the sun at `zenith_deg` (e.g. at
 /// [`HourRecord::mid_unix_s`]): W from the record's dew point
 /// ([`DEFAULT_PRECIPITABLE_WATER_CM`] without one), I₀ from its extraterrestrial direct
@@ -233,13 +255,7 @@ pub fn record_illuminance(r: &HourRecord, zenith_deg: f64) -> Option<Illuminance
     let ghi = r
         .ghi_w_m2
         .unwrap_or_else(|| dhi + dni * zenith_deg.to_radians().cos().max(0.0));
-    let w = r
-        .dew_point_c
-        .map_or(DEFAULT_PRECIPITABLE_WATER_CM, precipitable_water_cm);
-    let i0 = r
-        .extraterrestrial_dni_w_m2
-        .filter(|&v| v > 0.0)
-        .unwrap_or_else(|| extraterrestrial_normal_irradiance_w_m2(r.day_of_year()));
+    let (w, i0) = atmosphere(r);
     let c = SkyCondition::from_irradiance(dni, dhi, zenith_deg, i0, w)?;
     Some(illuminance(ghi, dni, dhi, &c))
 }

@@ -17,10 +17,7 @@
 //! its ε) maps closest to the given illuminances is taken, so the model's illuminances differ
 //! from the given ones by about the jump.
 
-use super::efficacy::{
-    air_mass_kasten_1966, clearness_bin, extraterrestrial_normal_irradiance_w_m2,
-    precipitable_water_cm, SkyCondition, CLEARNESS_BOUNDS, DEFAULT_PRECIPITABLE_WATER_CM,
-};
+use super::efficacy::{air_mass_kasten_1966, clearness_bin, SkyCondition, CLEARNESS_BOUNDS};
 use super::HourRecord;
 
 /// The irradiances found for a pair of illuminances.
@@ -146,13 +143,7 @@ pub fn with_irradiance(r: &HourRecord, zenith_deg: f64) -> Option<HourRecord> {
         return None;
     }
     let (e_b, e_d) = (r.direct_normal_illuminance_lx?, r.diffuse_illuminance_lx?);
-    let w = r
-        .dew_point_c
-        .map_or(DEFAULT_PRECIPITABLE_WATER_CM, precipitable_water_cm);
-    let i0 = r
-        .extraterrestrial_dni_w_m2
-        .filter(|&v| v > 0.0)
-        .unwrap_or_else(|| extraterrestrial_normal_irradiance_w_m2(r.day_of_year()));
+    let (w, i0) = super::efficacy::atmosphere(r);
     let (dni, dhi) = if e_d <= 0.0 && (0.0..90.0).contains(&zenith_deg) {
         // No diffuse light, no sky: ε is infinite (the clearest bin) and Δ = 0.
         let kb = direct_efficacy(CLEARNESS_BOUNDS.len(), w, zenith_deg.to_radians(), 0.0);

@@ -55,7 +55,16 @@ fn read_wea(text: &str) -> Weather {
 /// is consistent; the others are counted and printed.
 #[test]
 fn inverted_irradiances_reproduce_the_file_illuminances() {
-    let w = read_wea(&as_wea(&bundled_epw()));
+    let (exact, gaps, worst_gap) = inversion_counts(&read_wea(&as_wea(&bundled_epw())));
+    println!(
+        "{exact} hours exact, {gaps} in a gap between ε bins (worst {worst_gap:.3e} relative)"
+    );
+    assert!(exact > 4000, "{exact} exact, {gaps} gaps");
+}
+
+/// The daylit records of `w` whose inversion is exact (asserted to 1e-9 relative), those in
+/// a gap between ε bins, and the worst relative error of the gap ones.
+fn inversion_counts(w: &Weather) -> (usize, usize, f64) {
     let site = spa::Site {
         elevation_m: w.site.elevation_m,
         ..spa::Site::new(w.site.latitude_deg, w.site.longitude_deg)
@@ -90,10 +99,7 @@ fn inverted_irradiances_reproduce_the_file_illuminances() {
             worst_gap = worst_gap.max(err);
         }
     }
-    println!(
-        "{exact} hours exact, {gaps} in a gap between ε bins (worst {worst_gap:.3e} relative)"
-    );
-    assert!(exact > 4000, "{exact} exact, {gaps} gaps");
+    (exact, gaps, worst_gap)
 }
 
 /// The annual result of the units-3 `.wea` against the EPW with `efficacy = "weather"` on the
@@ -134,6 +140,20 @@ fn a_units_3_wea_year_matches_the_epw_with_its_illuminance_fields() {
     // falls back to the overcast shape, as for the EPW: printed).
     println!(".wea warnings: {warn:?}");
     assert!(!warn.iter().any(|w| w.contains("dark")), "{warn:?}");
+    // The hours in a gap between ε bins are counted in a warning, and so is the assumed
+    // precipitable water of the inversion.
+    let (_, gaps, _) = inversion_counts(&wea);
+    assert!(gaps > 0);
+    let gap_warning = format!("{gaps} daylit hours: illuminances that no Perez sky gives exactly");
+    assert!(
+        warn.iter().any(|w| w.starts_with(&gap_warning)),
+        "{gap_warning}: {warn:?}"
+    );
+    assert!(
+        warn.iter()
+            .any(|w| w.contains("precipitable water of 2 cm")),
+        "{warn:?}"
+    );
     let sum = |e: &[f32], s: usize| {
         e[s * n..(s + 1) * n]
             .iter()
@@ -170,4 +190,33 @@ fn a_units_3_wea_year_matches_the_epw_with_its_illuminance_fields() {
     // The default efficacy gives the same year: a units-3 file's illuminances are used as
     // given under either setting.
     assert_eq!(e_perez, e_wea);
+}
+
+/// Illuminances no Perez sky can give (1e30 lx) make the hour dark with a warning that says
+/// so, not one that calls the values missing.
+#[test]
+fn illuminances_no_sky_gives_are_warned_as_such() {
+    let text = "place x\nlatitude 39.74\nlongitude 105.18\ntime_zone 105\nsite_elevation 1829\nweather_data_file_units 3\n6 21 12.5 1e30 1e30\n6 21 13.5 50000 15000\n";
+    let w = read_wea(text);
+    let sc = scene::parse(
+        "[[point]]\nposition = [0, 0, 0]\n",
+        Path::new("test.toml"),
+        Path::new("."),
+    )
+    .unwrap();
+    let p = annual::prepare(&sc, &w, &AnnualOptions::default(), &Silent).unwrap();
+    let warn = p.warnings();
+    assert!(
+        warn.iter()
+            .any(|w| w
+                .starts_with("1 daylit hour: illuminances that no Perez sky gives (the inversion")),
+        "{warn:?}"
+    );
+    assert!(
+        !warn.iter().any(|w| w.contains("missing values")),
+        "{warn:?}"
+    );
+    let h = p.illuminance(0..1, &Silent).unwrap();
+    assert_eq!(h.total[0], 0.0);
+    assert!(h.total[1] > 0.0);
 }

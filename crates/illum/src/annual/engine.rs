@@ -245,6 +245,18 @@ fn tally_warnings(t: &super::hours::HourTally, warnings: &mut Vec<String>) {
             daylit_hours(t.no_illuminance_fields)
         ));
     }
+    if t.no_inversion > 0 {
+        warnings.push(format!(
+            "{}: illuminances that no Perez sky gives (the inversion of the luminous efficacies failed: check the values and the file's units): they count as dark",
+            daylit_hours(t.no_inversion)
+        ));
+    }
+    if t.inexact_inversion > 0 {
+        warnings.push(format!(
+            "{}: illuminances that no Perez sky gives exactly (they fall between the efficacy model's clearness bins): their illuminances are used as given, the sky's shape is the nearest one's",
+            daylit_hours(t.inexact_inversion)
+        ));
+    }
     if t.overcast_fallback > 0 {
         warnings.push(format!("the Perez sky of {} is outside the model's range: a CIE overcast sky of the same diffuse illuminance is used", crate::units::count(t.overcast_fallback, "hour", "hours")));
     }

@@ -67,6 +67,11 @@ pub(super) struct HourTally {
     pub no_dew_point: usize,
     pub no_illuminance_fields: usize,
     pub overcast_fallback: usize,
+    /// Illuminance-only hours (a `.wea` in units 3) whose illuminances no Perez sky gives
+    /// exactly (between the efficacy model's ε bins): the nearest sky's shape is used.
+    pub inexact_inversion: usize,
+    /// Illuminance-only hours whose illuminances give no Perez sky at all: dark.
+    pub no_inversion: usize,
 }
 
 /// The hours of `weather` and its daylit ones.
@@ -116,6 +121,8 @@ pub(super) fn hours(
         tally.no_dew_point += t.no_dew_point;
         tally.no_illuminance_fields += t.no_illuminance_fields;
         tally.overcast_fallback += t.overcast_fallback;
+        tally.inexact_inversion += t.inexact_inversion;
+        tally.no_inversion += t.no_inversion;
         all.push(hour);
         lit.extend(l);
     }
@@ -236,6 +243,39 @@ struct LitContext<'a> {
     layout: &'a Layout,
 }
 
+/// Counts an illuminance-only record (`r` has illuminances, no irradiances) whose inversion
+/// `derived` failed, or whose Perez sky gives its illuminances back only to within 1e-6
+/// relative; and, as for irradiances, one that has no dew point. True when the inversion
+/// failed: the hour is dark.
+fn tally_inversion(
+    r: &HourRecord,
+    derived: Option<&HourRecord>,
+    zenith_deg: f64,
+    tally: &mut HourTally,
+) -> bool {
+    let illuminance_only = r.dni_w_m2.is_none()
+        && r.dhi_w_m2.is_none()
+        && r.direct_normal_illuminance_lx.is_some()
+        && r.diffuse_illuminance_lx.is_some();
+    if !illuminance_only || r.diffuse_illuminance_lx.is_some_and(|e| e <= 0.0) {
+        return false;
+    }
+    let Some(d) = derived else {
+        tally.no_inversion += 1;
+        return true;
+    };
+    if r.dew_point_c.is_none() {
+        tally.no_dew_point += 1;
+    }
+    let (eb, ed) = crate::weather::inverse::given_illuminances(d);
+    let back = efficacy::record_illuminance(d, zenith_deg);
+    let close = |a: f64, b: f64| (a - b).abs() <= 1e-6 * a.abs().max(b.abs()).max(1.0);
+    if !back.is_some_and(|e| close(e.direct_normal_lx, eb) && close(e.diffuse_lx, ed)) {
+        tally.inexact_inversion += 1;
+    }
+    false
+}
+
 /// The light of a daylit record and its diffuse horizontal value.
 fn lit_hour(
     r: &HourRecord,
@@ -249,6 +289,9 @@ fn lit_hour(
     // Illuminances alone (a .wea in units 3): they are used as given, and the Perez sky's
     // irradiances come from inverting the efficacies.
     let derived = crate::weather::inverse::with_irradiance(r, zenith);
+    if tally_inversion(r, derived.as_ref(), zenith, tally) {
+        return None;
+    }
     let r = derived.as_ref().unwrap_or(r);
     let (dn, dh) = match (&derived, quantity) {
         (Some(d), Quantity::Illuminance) => crate::weather::inverse::given_illuminances(d),

@@ -471,8 +471,9 @@ const EXP_RANGE: f64 = 700.0;
 /// e^x for every x of `xs`, in place, vectorised: x = k ln 2 + r (k the nearest integer to
 /// x / ln 2, r by Cody–Waite's two-part ln 2, |r| ≤ 0.347), e^r by its Taylor polynomial of
 /// degree 13 (truncation below 10⁻¹⁷ relative), times 2^k built from its bits. Measured
-/// against libm's `exp` at 2·10⁶ points of [−700, 700] and [−40, 40]: relative difference
-/// below 10⁻¹⁵ (the test below). Any x outside [−700, 700] (or NaN): libm for the whole slice.
+/// against libm's `exp` at 3·10⁶ points of [−700, 700], [−40, 40] and [−1, 1]: relative
+/// difference below 10⁻¹⁵ (the test below). Any x outside [−700, 700] (or NaN): libm for the
+/// whole slice.
 fn exp_in_place(xs: &mut [f64]) {
     if xs.iter().all(|x| x.abs() <= EXP_RANGE) {
         exp_poly_slice(xs);

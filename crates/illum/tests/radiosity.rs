@@ -327,6 +327,30 @@ fn closed_room_form_factors_sum_to_one() {
     }
 }
 
+/// The indirect illuminance (lx) gathered point by point at the grid's upward points `picks`
+/// (indices in grid order): the reference the interpolated grids are checked against.
+fn exact_indirect(
+    prepared: &illum::calc::Prepared,
+    grid: &illum::illuminance::CalcGrid,
+    picks: &[usize],
+) -> Vec<f64> {
+    let receivers: Vec<Receiver> = picks
+        .iter()
+        .map(|&k| Receiver {
+            position: grid.point(k % grid.n1, k / grid.n1),
+            normal: DVec3::Z,
+        })
+        .collect();
+    prepared
+        .evaluate(
+            illum::illuminance::Receivers::List(&receivers),
+            &illum::progress::Silent,
+        )
+        .unwrap()
+        .indirect
+        .unwrap()
+}
+
 fn two_triangle_patches(p: Polygon, rho: f64) -> Vec<Patch> {
     mesh(&[surface("r", vec![p], rho)], f64::INFINITY)
 }
@@ -511,18 +535,7 @@ fn fine_grids_interpolate_the_indirect_light_within_the_check_tolerance() {
     let mean = fine.iter().sum::<f64>() / fine.len() as f64;
     assert!(mean > 10.0, "{mean}");
     let picks: Vec<usize> = (0..grid.len()).step_by(5).collect();
-    let receivers: Vec<Receiver> = picks
-        .iter()
-        .map(|&k| Receiver {
-            position: grid.point(k % grid.n1, k / grid.n1),
-            normal: DVec3::Z,
-        })
-        .collect();
-    let exact = prepared
-        .evaluate(Receivers::List(&receivers), &Silent)
-        .unwrap()
-        .indirect
-        .unwrap();
+    let exact = exact_indirect(&prepared, &grid, &picks);
     let worst = picks
         .iter()
         .zip(&exact)
@@ -573,7 +586,6 @@ fn fine_grids_interpolate_the_indirect_light_within_the_check_tolerance() {
 #[test]
 fn a_dim_region_behind_a_partition_gap_is_interpolated_within_its_local_tolerance() {
     use illum::calc::{prepare, Options};
-    use illum::illuminance::Receivers;
     use illum::progress::Silent;
     let text = r#"
 [scene]
@@ -623,18 +635,7 @@ points = [160, 80]
         .step_by(3)
         .filter(|&k| grid.point(k % grid.n1, k / grid.n1).x > 4.1)
         .collect();
-    let receivers: Vec<Receiver> = picks
-        .iter()
-        .map(|&k| Receiver {
-            position: grid.point(k % grid.n1, k / grid.n1),
-            normal: DVec3::Z,
-        })
-        .collect();
-    let exact = prepared
-        .evaluate(Receivers::List(&receivers), &Silent)
-        .unwrap()
-        .indirect
-        .unwrap();
+    let exact = exact_indirect(&prepared, grid, &picks);
     let mean = fine.iter().sum::<f64>() / fine.len() as f64;
     let dim = exact.iter().sum::<f64>() / exact.len() as f64;
     assert!(

@@ -22,15 +22,9 @@ pub fn add(o: &mut Oriented, scene: &Scene, g: &CalcGrid) {
     if g.normal().z.abs() < 1.0 - 1e-9 {
         return;
     }
-    let (e1, e2) = (g.edge1.normalize(), g.edge2.normalize());
     let mut extra = Vec::new();
     for s in scene.surfaces.iter().filter(|s| s.glazing.is_some()) {
-        let pts: Vec<(f64, f64)> = s
-            .faces
-            .iter()
-            .flat_map(|f| f.vertices().iter())
-            .map(|v| ((*v - g.corner).dot(e1), (*v - g.corner).dot(e2)))
-            .collect();
+        let pts = crate::cmd::calc::files::on_grid_plane(&s.faces, g);
         let Some(pane) = footprint(&pts) else {
             continue;
         };

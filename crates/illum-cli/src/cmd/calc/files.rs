@@ -21,22 +21,26 @@ use std::path::Path;
 /// The base name of the surfaces picture.
 const SURFACES: &str = "surfaces";
 
+/// The vertices of `faces` in the grid's plane coordinates (u, v in m along its unit edges
+/// from its corner), projected along the grid's normal.
+pub(crate) fn on_grid_plane(faces: &[illum::geometry::Polygon], g: &CalcGrid) -> Vec<(f64, f64)> {
+    let (e1, e2) = (g.edge1.normalize(), g.edge2.normalize());
+    faces
+        .iter()
+        .flat_map(|f| f.vertices().iter())
+        .map(|v| ((*v - g.corner).dot(e1), (*v - g.corner).dot(e2)))
+        .collect()
+}
+
 /// The footprints on the grid's plane (u, v in m) of the scene's surfaces that overlap the
 /// grid: each surface's convex hull projected along the grid's normal.
 pub(crate) fn outlines(scene: &Scene, g: &CalcGrid) -> Vec<Vec<(f64, f64)>> {
-    let (e1, e2) = (g.edge1.normalize(), g.edge2.normalize());
     let (l1, l2) = (g.edge1.length(), g.edge2.length());
     scene
         .surfaces
         .iter()
         .filter_map(|s| {
-            let pts: Vec<(f64, f64)> = s
-                .faces
-                .iter()
-                .flat_map(|f| f.vertices().iter())
-                .map(|v| ((*v - g.corner).dot(e1), (*v - g.corner).dot(e2)))
-                .collect();
-            let hull = convex_hull_2d(&pts);
+            let hull = convex_hull_2d(&on_grid_plane(&s.faces, g));
             let inside = hull
                 .iter()
                 .any(|&(u, v)| u > -0.01 * l1 && u < 1.01 * l1 && v > -0.01 * l2 && v < 1.01 * l2);

@@ -6,6 +6,7 @@ ASE1000,250h.
     python3 bench/peers/annual_radiance.py [--scene examples/annual.toml]
         [--weather FILE.epw] [--settings usual,high] [--spacings 0.25,0.1,0.04]
         [--radiance-spacings 0.25] [--out FILE.md] [--reference-cache DIR] [--reference high]
+        [--illum-bin PATH]
 
 `--reference-cache DIR` reuses reference runs made by bench/peers/annual_reference.py (the
 high setting takes minutes to an hour on a shared machine). When the reference has its
@@ -154,8 +155,12 @@ json.dump(r, open(out + ".json", "w"))
 """
 
 
+# The CLI binary to time (`--illum-bin`; default the workspace's release build).
+ILLUM_BIN = [os.path.join(ROOT, "target", "release", "illum")]
+
+
 def illum_cli():
-    for exe in (os.path.join(ROOT, "target", "release", "illum"),):
+    for exe in ILLUM_BIN:
         if os.path.exists(exe):
             h = subprocess.run([exe, "annual", "--help"], capture_output=True, text=True)
             if h.returncode == 0:
@@ -368,10 +373,13 @@ def main():
     ap.add_argument("--spacings", default="0.25,0.1,0.04", help="grid spacings for the growth with sensors ('none': skip)")
     ap.add_argument("--radiance-spacings", default="0.25", help="spacings also run through Radiance (usual settings)")
     ap.add_argument("--illum-python", default=os.path.join(ROOT, "target", "pyvenv", "bin", "python"))
+    ap.add_argument("--illum-bin", default=None, help="the illum CLI to time (default target/release/illum; e.g. another build, side by side)")
     ap.add_argument("--out", default=None)
     ap.add_argument("--reference-cache", default=None, help="directory of annual_reference.py runs to reuse for non-usual settings")
     ap.add_argument("--reference", default=None, help="the setting the others are compared with (default high)")
     a = ap.parse_args()
+    if a.illum_bin:
+        ILLUM_BIN[0] = os.path.abspath(a.illum_bin)
     weather = a.weather or default_weather()
     env = radiance_env()
     tmp = tempfile.mkdtemp(prefix="illum-annual-bench-")

@@ -11,6 +11,7 @@ use crate::radiosity::{RadiosityError, Transfer};
 use crate::scene::{Quantity, Scene};
 use crate::shadow::Occluders;
 use crate::weather::Weather;
+use glam::DVec3;
 use rayon::prelude::*;
 use std::ops::Range;
 
@@ -85,12 +86,19 @@ pub struct Hourly {
     pub direct_sun: Vec<f32>,
 }
 
-/// The interreflection: exitance of every patch per basis function.
+/// Basis functions per parallel task of the interreflection solutions.
+const COLUMNS_PER_TASK: usize = 32;
+
+/// The interreflection: exitance of every patch per live basis function.
 struct Indirect {
     transfer: Transfer,
-    /// patches × basis (indirect sky nodes, the ground, indirect sun nodes), row-major.
+    /// patches × live basis functions, row-major.
     exitance: Vec<f64>,
-    basis: usize,
+    /// The live basis functions, as offsets from the indirect sky's first column of a
+    /// coefficient row (indirect sky nodes, the ground, indirect sun nodes). The others
+    /// light no patch (a sky node no patch sees, a sun node on which no hour's sun weighs):
+    /// their exitance is zero and their columns stay +0.
+    columns: Vec<usize>,
 }
 
 /// Everything an annual run shares between sensors, computed once (`Send + Sync`): any
@@ -236,6 +244,39 @@ pub fn prepare(
     Ok(prepared)
 }
 
+/// The exitances of the patches for the basis `columns` of their `direct` rows (patch-major
+/// result, `columns.len()` values a patch), [`COLUMNS_PER_TASK`] columns per parallel task:
+/// each column's solution is computed alone (the same bits in any set of columns).
+fn solve_columns(
+    t: &Transfer,
+    direct: &[Vec<f64>],
+    columns: &[usize],
+) -> Result<Vec<f64>, RadiosityError> {
+    let parts = columns
+        .par_chunks(COLUMNS_PER_TASK)
+        .map(|cols| {
+            let sub: Vec<f64> = direct
+                .iter()
+                .flat_map(|r| cols.iter().map(|&k| r[k]))
+                .collect();
+            t.exitances(&sub, cols.len())
+        })
+        .collect::<Result<Vec<_>, _>>()?;
+    let width = columns.len();
+    let mut m = vec![0.0; direct.len() * width];
+    for (c, (part, cols)) in parts
+        .iter()
+        .zip(columns.chunks(COLUMNS_PER_TASK))
+        .enumerate()
+    {
+        let (first, w) = (c * COLUMNS_PER_TASK, cols.len());
+        for (row, src) in m.chunks_mut(width.max(1)).zip(part.chunks(w)) {
+            row[first..first + w].copy_from_slice(src);
+        }
+    }
+    Ok(m)
+}
+
 fn tally_warnings(t: &super::hours::HourTally, warnings: &mut Vec<String>) {
     if t.missing > 0 {
         warnings.push(format!(
@@ -279,8 +320,9 @@ fn daylit_hours(n: usize) -> String {
 }
 
 impl AnnualPrepared {
-    /// The interreflected exitance of every patch for each basis function: the patches'
-    /// direct coefficients (indirect sky grid, ground, indirect sun nodes), one solution each.
+    /// The interreflected exitance of every patch for each live basis function: the
+    /// patches' direct coefficients (indirect sky grid, ground, the indirect sun nodes that
+    /// some hour's sun weighs on), one solution each for the columns not zero on every patch.
     fn solve_basis(&self, t: Transfer, progress: &dyn Progress) -> Result<Indirect, AnnualError> {
         let occ = self.occ.as_ref();
         let l = &self.layout;
@@ -288,6 +330,8 @@ impl AnnualPrepared {
         let basis = ki + 1 + l.sun.len();
         let patches = t.patches();
         progress.add_work((patches.len() + basis) as u64);
+        let suns = self.sun_columns();
+        let sun_dirs: Vec<DVec3> = suns.iter().map(|&k| l.sun.dirs[k]).collect();
         // Per patch: its direct coefficients for each basis function.
         let direct: Vec<Vec<f64>> = patches
             .par_iter()
@@ -300,13 +344,19 @@ impl AnnualPrepared {
                 }
                 let g = sky_and_ground(occ, &l.indirect, x, n, self.max_pieces, &mut row[..ki])?;
                 row[ki] = g;
-                sun_nodes(occ, &l.sun.dirs, x, n, &mut row[ki + 1..]);
+                let mut sun = vec![0.0; sun_dirs.len()];
+                sun_nodes(occ, &sun_dirs, x, n, &mut sun);
+                for (&k, v) in suns.iter().zip(sun) {
+                    row[ki + 1 + k] = v;
+                }
                 progress.tick(1);
                 Ok(row)
             })
             .collect::<Result<_, Fragmented>>()?;
-        let flat: Vec<f64> = direct.concat();
-        let exitance = t.exitances(&flat, basis)?;
+        let columns: Vec<usize> = (0..basis)
+            .filter(|&b| direct.iter().any(|r| r[b] != 0.0))
+            .collect();
+        let exitance = solve_columns(&t, &direct, &columns)?;
         progress.tick(basis as u64);
         if progress.cancelled() {
             return Err(Cancelled.into());
@@ -314,8 +364,21 @@ impl AnnualPrepared {
         Ok(Indirect {
             transfer: t,
             exitance,
-            basis,
+            columns,
         })
+    }
+
+    /// The interreflected sun's nodes (indices into `layout.sun`) with a non-zero
+    /// multiplier in some lit hour: the only ones whose coefficients are ever used.
+    fn sun_columns(&self) -> Vec<usize> {
+        let l = &self.layout;
+        let mut used = vec![false; l.sun.len()];
+        for h in &self.lit {
+            for &(c, _) in &h.sun_multipliers {
+                used[c - l.indirect_sun] = true;
+            }
+        }
+        (0..used.len()).filter(|&k| used[k]).collect()
     }
 
     /// Number of sensors: every grid point, then every point.
@@ -388,12 +451,13 @@ impl AnnualPrepared {
         c[l.ground] = g;
         if let (Some(ind), Some(occ)) = (&self.indirect, occ) {
             let f = ind.transfer.gather_factors(p, n, occ);
-            let b = ind.basis;
+            let b = ind.columns.len();
             let out = &mut c[l.indirect_sky..];
             for (i, &fi) in f.iter().enumerate() {
                 if fi > 0.0 {
-                    for (o, m) in out.iter_mut().zip(&ind.exitance[i * b..(i + 1) * b]) {
-                        *o += fi * m;
+                    let m = &ind.exitance[i * b..(i + 1) * b];
+                    for (&k, m) in ind.columns.iter().zip(m) {
+                        out[k] += fi * m;
                     }
                 }
             }
@@ -462,19 +526,26 @@ impl AnnualPrepared {
         let (mut buf, mut active) = (Vec::new(), Vec::new());
         let mut dots = vec![0.0; sensors.len()];
         for (i, h) in self.lit.iter().enumerate() {
-            block.gather(&h.multipliers, &mut buf);
+            block.gather(&h.multipliers, &h.sun_multipliers, &mut buf);
             Block::active(&buf, &mut active);
             block.dots(&buf, &active, &mut dots);
             for (s, r) in sensors.iter().enumerate() {
                 let direct = match &kept[s] {
                     Some(row) => row[i],
-                    None => h.sun.as_ref().map_or(0.0, |x| self.sun_direct(x, r)),
+                    None => self.sun_at(h, r),
                 };
                 total[s * nh + h.record] = (dots[s] + direct) as f32;
                 sun[s * nh + h.record] = direct as f32;
             }
         }
         Ok(())
+    }
+
+    /// The direct sun of the lit hour `h` on a receiver ([`AnnualPrepared::sun_direct`]; 0
+    /// in an hour without sun): what [`AnnualPrepared::illuminance`] and
+    /// [`AnnualPrepared::direct_sun_counts`] both take.
+    fn sun_at(&self, h: &LitHour, r: &Receiver) -> f64 {
+        h.sun.as_ref().map_or(0.0, |x| self.sun_direct(x, r))
     }
 
     /// The direct sun on a receiver: the disk's illuminance (clipped by the receiver's
@@ -549,8 +620,7 @@ impl AnnualPrepared {
             .par_iter()
             .map(|&s| {
                 let r = &self.sensors[s];
-                let sun = |h: &LitHour| h.sun.as_ref().map_or(0.0, |x| self.sun_direct(x, r));
-                self.lit.iter().map(sun).collect()
+                self.lit.iter().map(|h| self.sun_at(h, r)).collect()
             })
             .collect();
         let mut counts = vec![0; self.hours.len()];

@@ -55,8 +55,12 @@ pub(super) struct LitHour {
     pub sky: Option<Sky>,
     /// The ground's luminance ρ_g E_global / π.
     pub ground_luminance: f64,
-    /// What multiplies the coefficients in this hour ([`multipliers`], `Layout::width`).
+    /// What multiplies the coefficients in this hour ([`multipliers`]) up to the indirect
+    /// sun's nodes (`Layout::indirect_sun` values).
     pub multipliers: Vec<f64>,
+    /// The indirect sun's multipliers that are not zero (at most 4 of `Layout::sun`'s
+    /// columns; every other is 0): (column in the coefficient row, value), columns distinct.
+    pub sun_multipliers: Vec<(usize, f64)>,
 }
 
 /// Counts of hours treated specially, for warnings.
@@ -302,7 +306,7 @@ fn lit_hour(
     let sun = (dn > 0.0).then(|| SunLight::new(to_sun, half, dn));
     // The direct grid's node luminances go straight into the hour's multipliers (one
     // allocation per hour).
-    let mut m = Vec::with_capacity(layout.width);
+    let mut m = Vec::with_capacity(layout.indirect_sun);
     let sky = (dh > 0.0).then(|| {
         let i0 = r
             .extraterrestrial_dni_w_m2
@@ -329,8 +333,9 @@ fn lit_hour(
         sky,
         ground_luminance: opt.ground_reflectance * global / PI,
         multipliers: Vec::new(),
+        sun_multipliers: Vec::new(),
     };
-    multipliers(&lit, layout, &mut m);
+    lit.sun_multipliers = multipliers(&lit, layout, &mut m);
     lit.multipliers = m;
     let dh = if lit.sky.is_some() { dh } else { 0.0 };
     Some((lit, dh))
@@ -344,13 +349,14 @@ thread_local! {
 
 /// The hour's multipliers of the coefficients, in the layout of [`Layout`]: sky luminance at
 /// the direct grid's nodes (already in `out`, empty without a sky), at the indirect grid's
-/// nodes, the ground's luminance, and the sun's direct normal value spread over the indirect
-/// grid's nodes by the basis weights; `out` ends `layout.width` long.
-fn multipliers(h: &LitHour, layout: &Layout, out: &mut Vec<f64>) {
+/// nodes, the ground's luminance (`out` ends `layout.indirect_sun` long); returned, the sun's
+/// direct normal value spread over the indirect sun's nodes by the basis weights (the
+/// columns that are not zero, each value summed as into a row of zeros).
+fn multipliers(h: &LitHour, layout: &Layout, out: &mut Vec<f64>) -> Vec<(usize, f64)> {
     if h.sky.is_none() {
         out.clear();
     }
-    out.resize(layout.width, 0.0);
+    out.resize(layout.indirect_sun, 0.0);
     if let Some(sky) = &h.sky {
         INDIRECT_REL.with_borrow_mut(|rel| {
             sky.relative_luminances(&layout.indirect_dirs, rel);
@@ -360,13 +366,19 @@ fn multipliers(h: &LitHour, layout: &Layout, out: &mut Vec<f64>) {
         });
     }
     out[layout.ground] = h.ground_luminance;
-    if let Some(sun) = &h.sun {
-        let e = sun.normal_illuminance();
+    let mut sun: Vec<(usize, f64)> = Vec::new();
+    if let Some(s) = &h.sun {
+        let e = s.normal_illuminance();
         let base = layout.indirect_sun;
-        layout
-            .sun
-            .weights(sun.to_sun(), |k, wt| out[base + k] += wt * e);
+        layout.sun.weights(s.to_sun(), |k, wt| {
+            match sun.iter_mut().find(|(c, _)| *c == base + k) {
+                Some((_, v)) => *v += wt * e,
+                None => sun.push((base + k, wt * e)),
+            }
+        });
     }
+    sun.retain(|&(_, v)| v != 0.0);
+    sun
 }
 
 /// Where each part of a coefficient row lies.

@@ -24,6 +24,8 @@ const ROWS_AT_ONCE: usize = 4;
 pub(super) struct Block {
     /// The kept groups' first columns.
     starts: Vec<usize>,
+    /// The kept columns as runs of consecutive groups: (first column, columns).
+    runs: Vec<(usize, usize)>,
     /// Row-major: rows × (kept groups × LANES) coefficients.
     packed: Vec<f64>,
 }
@@ -43,7 +45,18 @@ impl Block {
                 packed.extend((k..k + LANES).map(|c| at(r, c)));
             }
         }
-        Block { starts, packed }
+        let mut runs: Vec<(usize, usize)> = Vec::new();
+        for &k in &starts {
+            match runs.last_mut() {
+                Some((a, n)) if *a + *n == k => *n += LANES,
+                _ => runs.push((k, LANES)),
+            }
+        }
+        Block {
+            starts,
+            runs,
+            packed,
+        }
     }
 
     /// Columns kept per row.
@@ -51,11 +64,19 @@ impl Block {
         self.starts.len() * LANES
     }
 
-    /// One hour's multipliers `m` at the kept columns, into `buf`.
-    pub(super) fn gather(&self, m: &[f64], buf: &mut Vec<f64>) {
+    /// One hour's multipliers at the kept columns, into `buf`: `m` the first ones (those
+    /// beyond it 0) and `sparse` (column, value) the non-zero ones among those beyond `m`.
+    pub(super) fn gather(&self, m: &[f64], sparse: &[(usize, f64)], buf: &mut Vec<f64>) {
         buf.clear();
-        for &k in &self.starts {
-            buf.extend((k..k + LANES).map(|c| m.get(c).copied().unwrap_or(0.0)));
+        for &(a, n) in &self.runs {
+            let have = m.get(a..m.len().min(a + n)).unwrap_or(&[]);
+            buf.extend_from_slice(have);
+            buf.resize(buf.len() + n - have.len(), 0.0);
+        }
+        for &(c, v) in sparse {
+            if let Ok(g) = self.starts.binary_search(&(c - c % LANES)) {
+                buf[g * LANES + c % LANES] = v;
+            }
         }
     }
 
@@ -164,11 +185,11 @@ mod tests {
         let rows: Vec<Vec<f64>> = (0..5).map(row).collect();
         let all = Block::new(&rows);
         let mut buf = Vec::new();
-        all.gather(&m, &mut buf);
+        all.gather(&m, &[], &mut buf);
         for (s, r) in rows.iter().enumerate() {
             let alone = Block::new(std::slice::from_ref(r));
             let mut b1 = Vec::new();
-            alone.gather(&m, &mut b1);
+            alone.gather(&m, &[], &mut b1);
             assert!(alone.kept() < all.kept(), "row {s} skips a group");
             assert_eq!(alone.dot(0, &b1).to_bits(), all.dot(s, &buf).to_bits());
             assert_eq!(all.dot(s, &buf).to_bits(), full(r, &m).to_bits());
@@ -184,6 +205,41 @@ mod tests {
         for (s, o) in out.iter().enumerate() {
             assert_eq!(o.to_bits(), all.dot(s, &buf).to_bits(), "row {s}");
         }
+    }
+
+    /// The multipliers as a dense head and sparse (column, value) entries beyond it gather
+    /// to the same values as the full row of multipliers, whether or not an entry's group
+    /// is kept.
+    #[test]
+    fn sparse_multipliers_gather_as_the_full_row() {
+        let w = 14;
+        // Row 1 alone is non-zero in the last group (12..14), no row in 8..12.
+        let rows: Vec<Vec<f64>> = (0..3)
+            .map(|s| {
+                (0..w)
+                    .map(|k| match k {
+                        8..=11 => 0.0,
+                        12.. if s != 1 => 0.0,
+                        _ => 0.5 + (k + s) as f64,
+                    })
+                    .collect()
+            })
+            .collect();
+        let head = 6;
+        let sparse = [(7, 2.5), (9, 4.0), (13, 0.25)];
+        let mut m: Vec<f64> = (0..head).map(|k| 1.0 + k as f64).collect();
+        m.resize(w, 0.0);
+        for &(c, v) in &sparse {
+            m[c] = v;
+        }
+        let block = Block::new(&rows);
+        assert_eq!(block.kept(), 3 * LANES, "groups 0, 1 and 3");
+        let (mut a, mut b) = (Vec::new(), Vec::new());
+        block.gather(&m, &[], &mut a);
+        block.gather(&m[..head], &sparse, &mut b);
+        assert_eq!(a, b);
+        assert_eq!(b[LANES + 3], 2.5);
+        assert_eq!(b[2 * LANES + 1], 0.25);
     }
 
     /// An hour whose multipliers are zero in a whole group: the group is skipped, and every
@@ -210,7 +266,7 @@ mod tests {
             .collect();
         let block = Block::new(&rows);
         let (mut buf, mut active) = (Vec::new(), Vec::new());
-        block.gather(&m, &mut buf);
+        block.gather(&m, &[], &mut buf);
         Block::active(&buf, &mut active);
         assert_eq!(active, [0, 2, 3]);
         let mut out = vec![f64::NAN; rows.len()];

@@ -33,8 +33,35 @@ pub(super) struct Scratch {
     cover: Vec<(f64, f64)>,
     /// Per polygon, the range in `near` of the shadows whose box meets its box.
     near_of: Vec<(usize, usize)>,
-    /// The indices (in `polys`, ascending) of those shadows, polygon after polygon.
-    near: Vec<usize>,
+    /// Those shadows (their indices in `polys`, ascending), polygon after polygon, less those
+    /// with an edge line the polygon is wholly outside of; with where their lines' values at
+    /// the polygon's vertices start in `values`.
+    near: Vec<(usize, usize)>,
+    /// Per (polygon, near shadow): the shadow's lines at the polygon's vertices, line after
+    /// line (each computed once for both edges that end there).
+    values: Vec<f64>,
+    /// The boundary's parts (a, b), directed as the lit part's boundary runs.
+    pub(super) parts: Vec<(P2, P2)>,
+    /// Where each edge's parts end in `parts` (edge after edge, those with parts only).
+    pub(super) ends: Vec<usize>,
+}
+
+impl Scratch {
+    /// Σ over edges of (Σ over the edge's parts of `value(k)`, k the part's index): the sum
+    /// [`lit_boundary_sum`] takes, in its order.
+    pub(super) fn sum_by_edges(&self, mut value: impl FnMut(usize) -> f64) -> f64 {
+        let mut sum = 0.0;
+        let mut start = 0;
+        for &end in &self.ends {
+            let mut edge = value(start);
+            for k in start + 1..end {
+                edge += value(k);
+            }
+            sum += edge;
+            start = end;
+        }
+        sum
+    }
 }
 
 /// Why the boundary integral was not taken.
@@ -43,12 +70,25 @@ struct Degenerate;
 /// Σ `term(a, b)` over the directed boundary of `piece` (convex, counter-clockwise) less the
 /// union of `shadows` (convex, counter-clockwise), the boundary running counter-clockwise about
 /// the lit part; `None` where the boundary is degenerate (see the module doc).
+#[cfg(test)]
 pub(super) fn lit_boundary_sum(
     piece: &[P2],
     shadows: &[Vec<P2>],
     scratch: &mut Scratch,
     mut term: impl FnMut(P2, P2) -> f64,
 ) -> Option<f64> {
+    lit_boundary_parts(piece, shadows, scratch)?;
+    let parts = &scratch.parts;
+    Some(scratch.sum_by_edges(|k| term(parts[k].0, parts[k].1)))
+}
+
+/// The parts of the directed boundary of [`lit_boundary_sum`] into `scratch.parts`, edge
+/// after edge (`scratch.ends`); `None` where the boundary is degenerate.
+pub(super) fn lit_boundary_parts(
+    piece: &[P2],
+    shadows: &[Vec<P2>],
+    scratch: &mut Scratch,
+) -> Option<()> {
     let (lo, hi) = clip2d::bbox(piece);
     let size = (hi[0] - lo[0]).max(hi[1] - lo[1]);
     let geo = Geometry {
@@ -56,16 +96,20 @@ pub(super) fn lit_boundary_sum(
         gap: GAP * size,
     };
     geo.prepare(piece, shadows, scratch)?;
+    scratch.parts.clear();
+    scratch.ends.clear();
     let polys = Polys { piece, shadows };
-    let mut sum = 0.0;
     for i in 0..scratch.polys.len() {
         let v = polys.of(scratch.polys[i].3);
         for e in 0..v.len() {
-            let (a, b) = (v[e], v[(e + 1) % v.len()]);
-            sum += geo.edge_sum(i, a, b, &polys, scratch, &mut term).ok()?;
+            let before = scratch.parts.len();
+            geo.edge_parts(i, e, v, &polys, scratch).ok()?;
+            if scratch.parts.len() > before {
+                scratch.ends.push(scratch.parts.len());
+            }
         }
     }
-    Some(sum)
+    Some(())
 }
 
 /// The piece and the shadows, by the index `Scratch::polys` gives (0 the piece).
@@ -104,18 +148,39 @@ impl Geometry {
     /// Fills `scratch` with the piece's and the shadows' lines and boxes, the shadows whose
     /// box misses the piece's left out (no part of the boundary, nothing to cover there), and
     /// per polygon the other shadows whose box meets its own (only those can cover its
-    /// edges); `None` for an edge too short.
+    /// edges) with their lines' values at its vertices, those it lies wholly outside of (beyond
+    /// the tolerance, where [`Geometry::inside`] gives `None` for each of its edges) left out;
+    /// `None` for an edge too short.
     fn prepare(&self, piece: &[P2], shadows: &[Vec<P2>], s: &mut Scratch) -> Option<()> {
         self.prepare_lines(piece, shadows, s)?;
         s.near.clear();
         s.near_of.clear();
+        s.values.clear();
+        let polys = Polys { piece, shadows };
         for i in 0..s.polys.len() {
-            let (_, lo, hi, _) = s.polys[i];
+            let (_, lo, hi, which) = s.polys[i];
+            let vi = polys.of(which);
             let first = s.near.len();
             for j in 1..s.polys.len() {
-                let (_, jlo, jhi, _) = s.polys[j];
-                if j != i && boxes_meet(lo, hi, jlo, jhi) {
-                    s.near.push(j);
+                let (jfirst, jlo, jhi, jwhich) = s.polys[j];
+                if j == i || !boxes_meet(lo, hi, jlo, jhi) {
+                    continue;
+                }
+                let off = s.values.len();
+                let mut apart = false;
+                for k in &s.lines[jfirst..jfirst + polys.of(jwhich).len()] {
+                    let mut out = true;
+                    for a in vi {
+                        let f = k[0] + k[1] * a[0] + k[2] * a[1];
+                        out &= f < -self.tol;
+                        s.values.push(f);
+                    }
+                    apart |= out;
+                }
+                if apart {
+                    s.values.truncate(off);
+                } else {
+                    s.near.push((j, off));
                 }
             }
             s.near_of.push((first, s.near.len()));
@@ -149,23 +214,23 @@ impl Geometry {
         Some(())
     }
 
-    /// The terms of the parts of polygon `i`'s edge `a`→`b` on the lit part's boundary: the
+    /// The parts of polygon `i`'s edge `a`→`b` on the lit part's boundary into `s.parts`: the
     /// piece's edges (i = 0) as they run, a shadow's reversed and only within the piece.
-    fn edge_sum(
+    fn edge_parts(
         &self,
         i: usize,
-        a: P2,
-        b: P2,
+        e: usize,
+        v: &[P2],
         polys: &Polys,
         s: &mut Scratch,
-        term: &mut impl FnMut(P2, P2) -> f64,
-    ) -> Result<f64, Degenerate> {
+    ) -> Result<(), Degenerate> {
+        let (a, b) = (v[e], v[(e + 1) % v.len()]);
         let (t0, t1) = if i == 0 {
             (0.0, 1.0)
         } else {
             match self.inside(a, b, s, 0, polys.piece.len())? {
                 Some(t) => t,
-                None => return Ok(0.0),
+                None => return Ok(()),
             }
         };
         let (elo, ehi) = (
@@ -175,23 +240,25 @@ impl Geometry {
         s.cover.clear();
         let (n0, n1) = s.near_of[i];
         for m in n0..n1 {
-            let (first, lo, hi, which) = s.polys[s.near[m]];
+            let (j, off) = s.near[m];
+            let (_, lo, hi, which) = s.polys[j];
             if !boxes_meet(elo, ehi, lo, hi) {
                 continue;
             }
             let vj = polys.of(which);
-            match self.inside(a, b, s, first, vj.len()) {
+            let values = &s.values[off..off + vj.len() * v.len()];
+            let ends = (e, (e + 1) % v.len());
+            let f = values.chunks_exact(v.len()).map(|k| (k[ends.0], k[ends.1]));
+            match self.clip(f) {
                 Ok(Some(c)) => s.cover.push(c),
                 Ok(None) => {}
                 // Shared with a shadow on its other side (two triangles of a mesh): inside
                 // their union, no part of the boundary. (A shared edge runs along that
                 // shadow's edge line, so only then is it looked for.)
-                Err(Degenerate) if i > 0 && has_edge(vj, b, a) => return Ok(0.0),
+                Err(Degenerate) if i > 0 && has_edge(vj, b, a) => return Ok(()),
                 Err(Degenerate) => return Err(Degenerate),
             }
         }
-        let len = ((b[0] - a[0]).powi(2) + (b[1] - a[1]).powi(2)).sqrt();
-        let gap = self.gap / len;
         let at = |t: f64| -> P2 {
             if t == 0.0 {
                 a
@@ -201,33 +268,36 @@ impl Geometry {
                 [a[0] + (b[0] - a[0]) * t, a[1] + (b[1] - a[1]) * t]
             }
         };
-        let mut part = |u: f64, w: f64| -> f64 {
-            if i == 0 {
-                term(at(u), at(w))
+        let parts = &mut s.parts;
+        let mut part = |u: f64, w: f64| {
+            parts.push(if i == 0 {
+                (at(u), at(w))
             } else {
-                term(at(w), at(u))
-            }
+                (at(w), at(u))
+            })
         };
         if s.cover.is_empty() {
-            return Ok(part(t0, t1));
+            part(t0, t1);
+            return Ok(());
         }
+        let len = ((b[0] - a[0]).powi(2) + (b[1] - a[1]).powi(2)).sqrt();
+        let gap = self.gap / len;
         s.cover
             .sort_unstable_by(|x, y| x.0.partial_cmp(&y.0).unwrap_or(std::cmp::Ordering::Equal));
-        let mut sum = 0.0;
         let mut cur = t0;
         for &(c0, c1) in &s.cover {
             if c0.min(t1) > cur + gap {
-                sum += part(cur, c0.min(t1));
+                part(cur, c0.min(t1));
             }
             cur = cur.max(c1);
             if cur >= t1 {
-                return Ok(sum);
+                return Ok(());
             }
         }
         if t1 > cur + gap {
-            sum += part(cur, t1);
+            part(cur, t1);
         }
-        Ok(sum)
+        Ok(())
     }
 
     /// The parameters (t₀, t₁) ⊂ [0, 1] of the segment `a`→`b` inside the convex polygon whose
@@ -242,11 +312,21 @@ impl Geometry {
         first: usize,
         count: usize,
     ) -> Result<Option<(f64, f64)>, Degenerate> {
-        let (mut t0, mut t1) = (0.0f64, 1.0f64);
-        let mut along = false;
-        for k in &s.lines[first..first + count] {
+        self.clip(s.lines[first..first + count].iter().map(|k| {
             let fa = k[0] + k[1] * a[0] + k[2] * a[1];
             let fb = k[0] + k[1] * b[0] + k[2] * b[1];
+            (fa, fb)
+        }))
+    }
+
+    /// [`Geometry::inside`] from the lines' values (f(a), f(b)) at the segment's ends.
+    fn clip(
+        &self,
+        values: impl Iterator<Item = (f64, f64)>,
+    ) -> Result<Option<(f64, f64)>, Degenerate> {
+        let (mut t0, mut t1) = (0.0f64, 1.0f64);
+        let mut along = false;
+        for (fa, fb) in values {
             if fa.abs() <= self.tol && fb.abs() <= self.tol {
                 along = true;
                 continue;

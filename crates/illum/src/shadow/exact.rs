@@ -466,7 +466,9 @@ fn visible_with(
         // rounding).
         if difference && !w.hits.iter().any(|(_, t)| near_of(t, p, ms, h_plane)) {
             if let [piece] = pieces.as_slice() {
-                if let Some(omega) = lit_by_edges(src, piece, shadows, p, n, &mut w.edges) {
+                if let Some(omega) =
+                    lit_by_edges(src, piece, shadows, p, n, &mut w.edges, &mut w.terms)
+                {
                     return Some(omega);
                 }
             }
@@ -499,6 +501,8 @@ struct Work {
     /// Per hit, whether it was cast with an earlier one ([`cast_shadows`]).
     taken: Vec<bool>,
     edges: edges::Scratch,
+    /// The terms of the lit part's boundary ([`lit_by_edges`]).
+    terms: Vec<f64>,
 }
 
 thread_local! {
@@ -522,12 +526,12 @@ fn cast_shadows(
     let mut count = 0;
     taken.clear();
     taken.resize(hits.len(), false);
-    let position = |q: u32| hits.iter().position(|h| h.0 == q);
+    let position = |k: usize, q: u32| find_near(hits, k, q);
     for (k, (id, t)) in hits.iter().enumerate() {
         if taken[k] {
             continue;
         }
-        let partner = occ.partner(*id).and_then(position);
+        let partner = occ.partner(*id).and_then(|q| position(k, q));
         if out.len() == count {
             out.push(Vec::with_capacity(8));
         }
@@ -545,7 +549,10 @@ fn cast_shadows(
                 &mut out[count],
             ),
             None => {
-                let hinge = occ.hinge(*id).and_then(position).filter(|&j| j > k);
+                let hinge = occ
+                    .hinge(*id)
+                    .and_then(|q| position(k, q))
+                    .filter(|&j| j > k);
                 let merged = hinge.is_some_and(|j| {
                     hinge_shadow(occ, src, p, ms, h_plane, t, &hits[j].1, &mut out[count])
                 });
@@ -560,6 +567,16 @@ fn cast_shadows(
         count += usize::from(cast);
     }
     count
+}
+
+/// The index in `hits` of the triangle `id` (each is there at most once), searched outwards
+/// from `k`: a partner is usually the BVH leaf's next or previous triangle.
+fn find_near(hits: &[(u32, Triangle)], k: usize, id: u32) -> Option<usize> {
+    let far = k.max(hits.len() - k);
+    (1..=far).find_map(|d| {
+        let up = (k + d < hits.len() && hits[k + d].0 == id).then_some(k + d);
+        up.or_else(|| (d <= k && hits[k - d].0 == id).then(|| k - d))
+    })
 }
 
 /// The shadow of the triangles `t` and `u` (sharing an edge, no convex planar quad) as one
@@ -614,13 +631,32 @@ fn lit_by_edges(
     p: DVec3,
     n: DVec3,
     scratch: &mut edges::Scratch,
+    terms: &mut Vec<f64>,
 ) -> Option<f64> {
-    let op = src.o - p;
-    let rel = |q: P2| op + src.frame.x * q[0] + src.frame.y * q[1];
-    let sum = edges::lit_boundary_sum(piece, shadows, scratch, |a, b| {
-        segment_term(rel(a), rel(b), n)
-    })?;
+    edges::lit_boundary_parts(piece, shadows, scratch)?;
+    terms.clear();
+    terms.resize(scratch.parts.len(), 0.0);
+    part_terms(
+        src.o - p,
+        src.frame.x,
+        src.frame.y,
+        &scratch.parts,
+        n,
+        terms,
+    );
+    let sum = scratch.sum_by_edges(|k| terms[k]);
     Some((-0.5 * sum).abs())
+}
+
+/// `segment_term` of each part (a, b) in the source's plane (`o` its origin relative to the
+/// receiver, `x`, `y` its axes, m) into `out`: compiled for several instruction sets (no
+/// fused multiply-add: the bits of the scalar `segment_term`) so that the loop vectorises.
+#[multiversion::multiversion(targets("x86_64+avx2+fma", "x86_64+avx", "aarch64+neon"))]
+fn part_terms(o: DVec3, x: DVec3, y: DVec3, parts: &[(P2, P2)], n: DVec3, out: &mut [f64]) {
+    let rel = |q: P2| o + x * q[0] + y * q[1];
+    for (t, &(a, b)) in out.iter_mut().zip(parts) {
+        *t = segment_term(rel(a), rel(b), n);
+    }
 }
 
 /// The lit part of a receiver's view of the source whose cancellation is bounded: below
@@ -1120,7 +1156,16 @@ mod tests {
                     continue;
                 }
                 let mut scratch = edges::Scratch::default();
-                match lit_by_edges(&src, &pieces[0], &shadows[..k], p, n, &mut scratch) {
+                let mut terms = Vec::new();
+                match lit_by_edges(
+                    &src,
+                    &pieces[0],
+                    &shadows[..k],
+                    p,
+                    n,
+                    &mut scratch,
+                    &mut terms,
+                ) {
                     Some(_) => by_edges += 1,
                     None => given_up += 1,
                 }

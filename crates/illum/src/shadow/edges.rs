@@ -33,13 +33,8 @@ pub(super) struct Scratch {
     cover: Vec<(f64, f64)>,
     /// Per polygon, the range in `near` of the shadows whose box meets its box.
     near_of: Vec<(usize, usize)>,
-    /// Those shadows (their indices in `polys`, ascending), polygon after polygon, less those
-    /// with an edge line the polygon is wholly outside of; with where their lines' values at
-    /// the polygon's vertices start in `values`.
-    near: Vec<(usize, usize)>,
-    /// Per (polygon, near shadow): the shadow's lines at the polygon's vertices, line after
-    /// line (each computed once for both edges that end there).
-    values: Vec<f64>,
+    /// The indices (in `polys`, ascending) of those shadows, polygon after polygon.
+    near: Vec<usize>,
     /// The boundary's parts (a, b), directed as the lit part's boundary runs.
     pub(super) parts: Vec<(P2, P2)>,
     /// Where each edge's parts end in `parts` (edge after edge, those with parts only).
@@ -102,8 +97,9 @@ pub(super) fn lit_boundary_parts(
     for i in 0..scratch.polys.len() {
         let v = polys.of(scratch.polys[i].3);
         for e in 0..v.len() {
+            let (a, b) = (v[e], v[(e + 1) % v.len()]);
             let before = scratch.parts.len();
-            geo.edge_parts(i, e, v, &polys, scratch).ok()?;
+            geo.edge_parts(i, a, b, &polys, scratch).ok()?;
             if scratch.parts.len() > before {
                 scratch.ends.push(scratch.parts.len());
             }
@@ -148,39 +144,18 @@ impl Geometry {
     /// Fills `scratch` with the piece's and the shadows' lines and boxes, the shadows whose
     /// box misses the piece's left out (no part of the boundary, nothing to cover there), and
     /// per polygon the other shadows whose box meets its own (only those can cover its
-    /// edges) with their lines' values at its vertices, those it lies wholly outside of (beyond
-    /// the tolerance, where [`Geometry::inside`] gives `None` for each of its edges) left out;
-    /// `None` for an edge too short.
+    /// edges); `None` for an edge too short.
     fn prepare(&self, piece: &[P2], shadows: &[Vec<P2>], s: &mut Scratch) -> Option<()> {
         self.prepare_lines(piece, shadows, s)?;
         s.near.clear();
         s.near_of.clear();
-        s.values.clear();
-        let polys = Polys { piece, shadows };
         for i in 0..s.polys.len() {
-            let (_, lo, hi, which) = s.polys[i];
-            let vi = polys.of(which);
+            let (_, lo, hi, _) = s.polys[i];
             let first = s.near.len();
             for j in 1..s.polys.len() {
-                let (jfirst, jlo, jhi, jwhich) = s.polys[j];
-                if j == i || !boxes_meet(lo, hi, jlo, jhi) {
-                    continue;
-                }
-                let off = s.values.len();
-                let mut apart = false;
-                for k in &s.lines[jfirst..jfirst + polys.of(jwhich).len()] {
-                    let mut out = true;
-                    for a in vi {
-                        let f = k[0] + k[1] * a[0] + k[2] * a[1];
-                        out &= f < -self.tol;
-                        s.values.push(f);
-                    }
-                    apart |= out;
-                }
-                if apart {
-                    s.values.truncate(off);
-                } else {
-                    s.near.push((j, off));
+                let (_, jlo, jhi, _) = s.polys[j];
+                if j != i && boxes_meet(lo, hi, jlo, jhi) {
+                    s.near.push(j);
                 }
             }
             s.near_of.push((first, s.near.len()));
@@ -219,12 +194,11 @@ impl Geometry {
     fn edge_parts(
         &self,
         i: usize,
-        e: usize,
-        v: &[P2],
+        a: P2,
+        b: P2,
         polys: &Polys,
         s: &mut Scratch,
     ) -> Result<(), Degenerate> {
-        let (a, b) = (v[e], v[(e + 1) % v.len()]);
         let (t0, t1) = if i == 0 {
             (0.0, 1.0)
         } else {
@@ -240,16 +214,12 @@ impl Geometry {
         s.cover.clear();
         let (n0, n1) = s.near_of[i];
         for m in n0..n1 {
-            let (j, off) = s.near[m];
-            let (_, lo, hi, which) = s.polys[j];
+            let (first, lo, hi, which) = s.polys[s.near[m]];
             if !boxes_meet(elo, ehi, lo, hi) {
                 continue;
             }
             let vj = polys.of(which);
-            let values = &s.values[off..off + vj.len() * v.len()];
-            let ends = (e, (e + 1) % v.len());
-            let f = values.chunks_exact(v.len()).map(|k| (k[ends.0], k[ends.1]));
-            match self.clip(f) {
+            match self.inside(a, b, s, first, vj.len()) {
                 Ok(Some(c)) => s.cover.push(c),
                 Ok(None) => {}
                 // Shared with a shadow on its other side (two triangles of a mesh): inside
@@ -312,21 +282,11 @@ impl Geometry {
         first: usize,
         count: usize,
     ) -> Result<Option<(f64, f64)>, Degenerate> {
-        self.clip(s.lines[first..first + count].iter().map(|k| {
-            let fa = k[0] + k[1] * a[0] + k[2] * a[1];
-            let fb = k[0] + k[1] * b[0] + k[2] * b[1];
-            (fa, fb)
-        }))
-    }
-
-    /// [`Geometry::inside`] from the lines' values (f(a), f(b)) at the segment's ends.
-    fn clip(
-        &self,
-        values: impl Iterator<Item = (f64, f64)>,
-    ) -> Result<Option<(f64, f64)>, Degenerate> {
         let (mut t0, mut t1) = (0.0f64, 1.0f64);
         let mut along = false;
-        for (fa, fb) in values {
+        for k in &s.lines[first..first + count] {
+            let fa = k[0] + k[1] * a[0] + k[2] * a[1];
+            let fb = k[0] + k[1] * b[0] + k[2] * b[1];
             if fa.abs() <= self.tol && fb.abs() <= self.tol {
                 along = true;
                 continue;

@@ -1045,6 +1045,20 @@ mod tests {
     use super::*;
     use crate::geometry::bvh::Triangle;
 
+    /// The unit panel (1 cd/m², one-sided, facing down) 2 m above the origin.
+    fn unit_panel() -> PolygonLight {
+        PolygonLight::rectangle(
+            DVec3::new(0.0, 0.0, 2.0),
+            DVec3::new(0.0, 1.0, 0.0),
+            DVec3::new(1.0, 0.0, 0.0),
+            crate::light::AreaEmission {
+                luminance: 1.0,
+                two_sided: false,
+            },
+        )
+        .unwrap()
+    }
+
     /// Random quads (two triangles each) between the unit panel at 2 m and the floor.
     fn random_quads(seed: u64, count: usize) -> Vec<Triangle> {
         let mut s = seed.wrapping_mul(6_364_136_223_846_793_005) | 1;
@@ -1087,16 +1101,7 @@ mod tests {
 
     #[test]
     fn difference_equals_cutting_on_random_quads() {
-        let light = PolygonLight::rectangle(
-            DVec3::new(0.0, 0.0, 2.0),
-            DVec3::new(0.0, 1.0, 0.0),
-            DVec3::new(1.0, 0.0, 0.0),
-            crate::light::AreaEmission {
-                luminance: 1.0,
-                two_sided: false,
-            },
-        )
-        .unwrap();
+        let light = unit_panel();
         let mut shadowed = 0;
         for seed in 0..40u64 {
             let occ = Occluders::new(random_quads(seed, 1 + (seed as usize * 7) % 40));
@@ -1183,16 +1188,7 @@ mod tests {
     /// receivers, where the quad's shadow is convex and where it is not.
     #[test]
     fn hinged_triangles_cast_their_union() {
-        let light = PolygonLight::rectangle(
-            DVec3::new(0.0, 0.0, 2.0),
-            DVec3::new(0.0, 1.0, 0.0),
-            DVec3::new(1.0, 0.0, 0.0),
-            crate::light::AreaEmission {
-                luminance: 1.0,
-                two_sided: false,
-            },
-        )
-        .unwrap();
+        let light = unit_panel();
         let (a, b) = (DVec3::new(0.1, 0.1, 1.0), DVec3::new(0.6, 0.15, 1.1));
         let (c, d) = (DVec3::new(0.55, 0.7, 1.0), DVec3::new(0.05, 0.6, 0.6));
         let (t, u) = (Triangle::new(a, b, c), Triangle::new(a, c, d));

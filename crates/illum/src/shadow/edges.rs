@@ -35,6 +35,28 @@ pub(super) struct Scratch {
     near_of: Vec<(usize, usize)>,
     /// The indices (in `polys`, ascending) of those shadows, polygon after polygon.
     near: Vec<usize>,
+    /// The boundary's parts (a, b), directed as the lit part's boundary runs.
+    pub(super) parts: Vec<(P2, P2)>,
+    /// Where each edge's parts end in `parts` (edge after edge, those with parts only).
+    pub(super) ends: Vec<usize>,
+}
+
+impl Scratch {
+    /// Σ over edges of (Σ over the edge's parts of `value(k)`, k the part's index): the sum
+    /// [`lit_boundary_sum`] takes, in its order.
+    pub(super) fn sum_by_edges(&self, mut value: impl FnMut(usize) -> f64) -> f64 {
+        let mut sum = 0.0;
+        let mut start = 0;
+        for &end in &self.ends {
+            let mut edge = value(start);
+            for k in start + 1..end {
+                edge += value(k);
+            }
+            sum += edge;
+            start = end;
+        }
+        sum
+    }
 }
 
 /// Why the boundary integral was not taken.
@@ -43,12 +65,25 @@ struct Degenerate;
 /// Σ `term(a, b)` over the directed boundary of `piece` (convex, counter-clockwise) less the
 /// union of `shadows` (convex, counter-clockwise), the boundary running counter-clockwise about
 /// the lit part; `None` where the boundary is degenerate (see the module doc).
+#[cfg(test)]
 pub(super) fn lit_boundary_sum(
     piece: &[P2],
     shadows: &[Vec<P2>],
     scratch: &mut Scratch,
     mut term: impl FnMut(P2, P2) -> f64,
 ) -> Option<f64> {
+    lit_boundary_parts(piece, shadows, scratch)?;
+    let parts = &scratch.parts;
+    Some(scratch.sum_by_edges(|k| term(parts[k].0, parts[k].1)))
+}
+
+/// The parts of the directed boundary of [`lit_boundary_sum`] into `scratch.parts`, edge
+/// after edge (`scratch.ends`); `None` where the boundary is degenerate.
+pub(super) fn lit_boundary_parts(
+    piece: &[P2],
+    shadows: &[Vec<P2>],
+    scratch: &mut Scratch,
+) -> Option<()> {
     let (lo, hi) = clip2d::bbox(piece);
     let size = (hi[0] - lo[0]).max(hi[1] - lo[1]);
     let geo = Geometry {
@@ -56,16 +91,21 @@ pub(super) fn lit_boundary_sum(
         gap: GAP * size,
     };
     geo.prepare(piece, shadows, scratch)?;
+    scratch.parts.clear();
+    scratch.ends.clear();
     let polys = Polys { piece, shadows };
-    let mut sum = 0.0;
     for i in 0..scratch.polys.len() {
         let v = polys.of(scratch.polys[i].3);
         for e in 0..v.len() {
             let (a, b) = (v[e], v[(e + 1) % v.len()]);
-            sum += geo.edge_sum(i, a, b, &polys, scratch, &mut term).ok()?;
+            let before = scratch.parts.len();
+            geo.edge_parts(i, a, b, &polys, scratch).ok()?;
+            if scratch.parts.len() > before {
+                scratch.ends.push(scratch.parts.len());
+            }
         }
     }
-    Some(sum)
+    Some(())
 }
 
 /// The piece and the shadows, by the index `Scratch::polys` gives (0 the piece).
@@ -149,23 +189,22 @@ impl Geometry {
         Some(())
     }
 
-    /// The terms of the parts of polygon `i`'s edge `a`→`b` on the lit part's boundary: the
+    /// The parts of polygon `i`'s edge `a`→`b` on the lit part's boundary into `s.parts`: the
     /// piece's edges (i = 0) as they run, a shadow's reversed and only within the piece.
-    fn edge_sum(
+    fn edge_parts(
         &self,
         i: usize,
         a: P2,
         b: P2,
         polys: &Polys,
         s: &mut Scratch,
-        term: &mut impl FnMut(P2, P2) -> f64,
-    ) -> Result<f64, Degenerate> {
+    ) -> Result<(), Degenerate> {
         let (t0, t1) = if i == 0 {
             (0.0, 1.0)
         } else {
             match self.inside(a, b, s, 0, polys.piece.len())? {
                 Some(t) => t,
-                None => return Ok(0.0),
+                None => return Ok(()),
             }
         };
         let (elo, ehi) = (
@@ -186,12 +225,10 @@ impl Geometry {
                 // Shared with a shadow on its other side (two triangles of a mesh): inside
                 // their union, no part of the boundary. (A shared edge runs along that
                 // shadow's edge line, so only then is it looked for.)
-                Err(Degenerate) if i > 0 && has_edge(vj, b, a) => return Ok(0.0),
+                Err(Degenerate) if i > 0 && has_edge(vj, b, a) => return Ok(()),
                 Err(Degenerate) => return Err(Degenerate),
             }
         }
-        let len = ((b[0] - a[0]).powi(2) + (b[1] - a[1]).powi(2)).sqrt();
-        let gap = self.gap / len;
         let at = |t: f64| -> P2 {
             if t == 0.0 {
                 a
@@ -201,33 +238,36 @@ impl Geometry {
                 [a[0] + (b[0] - a[0]) * t, a[1] + (b[1] - a[1]) * t]
             }
         };
-        let mut part = |u: f64, w: f64| -> f64 {
-            if i == 0 {
-                term(at(u), at(w))
+        let parts = &mut s.parts;
+        let mut part = |u: f64, w: f64| {
+            parts.push(if i == 0 {
+                (at(u), at(w))
             } else {
-                term(at(w), at(u))
-            }
+                (at(w), at(u))
+            })
         };
         if s.cover.is_empty() {
-            return Ok(part(t0, t1));
+            part(t0, t1);
+            return Ok(());
         }
+        let len = ((b[0] - a[0]).powi(2) + (b[1] - a[1]).powi(2)).sqrt();
+        let gap = self.gap / len;
         s.cover
             .sort_unstable_by(|x, y| x.0.partial_cmp(&y.0).unwrap_or(std::cmp::Ordering::Equal));
-        let mut sum = 0.0;
         let mut cur = t0;
         for &(c0, c1) in &s.cover {
             if c0.min(t1) > cur + gap {
-                sum += part(cur, c0.min(t1));
+                part(cur, c0.min(t1));
             }
             cur = cur.max(c1);
             if cur >= t1 {
-                return Ok(sum);
+                return Ok(());
             }
         }
         if t1 > cur + gap {
-            sum += part(cur, t1);
+            part(cur, t1);
         }
-        Ok(sum)
+        Ok(())
     }
 
     /// The parameters (t₀, t₁) ⊂ [0, 1] of the segment `a`→`b` inside the convex polygon whose

@@ -20,7 +20,12 @@ of two: the standard error of their mean) is the reference's noise. `--gendaylit
 reference with the sky of `gendaylit -y` (annual_skyvec.py). `--map`: the per-sensor
 differences as the grid's rows and columns, sensors beyond 2 % marked. `--max-patch-area A`:
 illum's interreflection mesh at A m² (the scene's `[calc] max_patch_area` replaced), for the
-mesh-convergence study (the example's 0.5 against 0.125 and 0.03125).
+mesh-convergence study (the example's 0.5 against 0.125 and 0.03125). `--dew-point C`:
+illum reads a copy of the weather file with every record's dew point set to C °C, the
+efficacies' input the references have (gendaymtx and gendaylit take a fixed 11 °C; illum's
+Perez 1990 efficacies take each record's, -0.6 °C on average at Golden): the engines compared
+on the same light. `--extra LINES`: added to illum's [annual] table (e.g.
+'indirect_sky_rings = 15').
 """
 import argparse
 import os
@@ -47,10 +52,28 @@ def with_patch_area(text, area):
     return text + f"\n[calc]\nmax_patch_area = {area!r}\n"
 
 
-def illum_means(exe, scene, weather, efficacy, tmp, area=None):
+def with_dew_point(weather, dew_point, tmp):
+    """A copy of the EPW `weather` in `tmp` with every record's dew point (field 8) set to
+    `dew_point` °C; `None`: `weather` itself."""
+    if dew_point is None:
+        return weather
+    lines = open(weather).read().splitlines()
+    for k in range(8, len(lines)):  # after the 8 header lines
+        f = lines[k].split(",")
+        f[7] = f"{dew_point:.1f}"
+        lines[k] = ",".join(f)
+    p = os.path.join(tmp, f"dew-point-{dew_point:g}.epw")
+    open(p, "w").write("\n".join(lines) + "\n")
+    return p
+
+
+def illum_means(exe, scene, weather, efficacy, tmp, area=None, extra=""):
     """Mean lx over the occupied hours (records 8..17 h of each day) per sensor; `area`:
-    the interreflection's largest patch, m² (`None`: the scene's)."""
+    the interreflection's largest patch, m² (`None`: the scene's); `extra`: lines added to
+    the [annual] table."""
     text = with_patch_area(open(scene).read(), area)
+    if extra:
+        text = re.sub(r"(?m)^\[annual\]$", "[annual]\n" + extra.replace("\\n", "\n"), text, count=1)
     text = "\n".join(l for l in text.splitlines() if not l.strip().startswith("shade_"))
     text = re.sub(r"(?m)^\[annual\]$", f'[annual]\nefficacy = "{efficacy}"', text, count=1)
     p = os.path.join(tmp, f"scene-{efficacy}.toml")
@@ -110,12 +133,14 @@ def main():
     ap.add_argument("--map", action="store_true", help="print the per-sensor differences as the grid")
     ap.add_argument("--efficacies", default="perez,weather", help="illum's efficacy sources to run")
     ap.add_argument("--max-patch-area", type=float, default=None, help="illum's [calc] max_patch_area, m² (default: the scene's)")
+    ap.add_argument("--dew-point", type=float, default=None, help="illum's weather with every dew point set to this, °C (11: the references' efficacy input)")
+    ap.add_argument("--extra", default="", help="lines added to illum's [annual] table ('\\n' between lines)")
     a = ap.parse_args()
-    weather = a.weather or ar.default_weather()
     tmp = tempfile.mkdtemp(prefix="illum-annual-acc-")
+    weather = with_dew_point(a.weather or ar.default_weather(), a.dew_point, tmp)
     pos, _ = aref.grid_sensors(a.scene)
     g = len(pos) - len(tomllib.load(open(a.scene, "rb")).get("point", []))  # grid sensors
-    il = {e: illum_means(a.illum, a.scene, weather, e, tmp, a.max_patch_area)[:g] for e in a.efficacies.split(",")}
+    il = {e: illum_means(a.illum, a.scene, weather, e, tmp, a.max_patch_area, a.extra)[:g] for e in a.efficacies.split(",")}
     refs = {}
     settings = a.setting.split(",")
     kinds = [("radiometric", "radiometric", ""), ("photometric", "photometric", "")]
@@ -139,7 +164,9 @@ def main():
         _, nrm = aref.grid_sensors(scene)
         undated, _ = ar.radiance_point_sun(scene, pos, nrm, wea, tmp, env)
         refs["radiometric, undated sun"] = {"total": z["total"] - z["sun"] + undated, "hours": z["hours"]}
-    print(f"{g} grid sensors; reference {a.setting} (MF:4 2-phase, exact point sun). illum − reference, % of the reference: mean / rms / max\n")
+    inputs = "" if a.dew_point is None else f"; illum's dew point {a.dew_point:g} °C in every record"
+    inputs += f"; illum [annual] {a.extra!r}" if a.extra else ""
+    print(f"{g} grid sensors; reference {a.setting} (MF:4 2-phase, exact point sun){inputs}. illum − reference, % of the reference: mean / rms / max\n")
     print("| illum efficacy | reference inputs | mean / rms / max % | sensors beyond 2 % |\n|---|---|---|---|")
     means = {k: ref_means(z)[:g] for k, z in refs.items()}
     for e, m in il.items():

@@ -20,6 +20,11 @@ point sun is the reference's own (its npz). Their sum is checked against the ref
 total. illum: `illum annual --out` on the scene without its shading keys and on variants
 (every reflectance 0; ground reflectance 0); parts by differences; its interreflected sun
 and sky are told apart by the hour classes only (overcast hours have no sun).
+`--dew-point C`: illum's weather with every record's dew point set to C °C (11: the
+references' efficacy input; annual_accuracy.py). `--sun-hours K`: for each `--row` sensor,
+the K occupied hours where illum's direct sun differs most from the reference's point sun,
+with illum's sun elevation (an hour whose sun ray grazes a window edge can flip: illum's sun
+is refracted (SPA), gendaylit's is not).
 """
 import argparse
 import glob
@@ -34,6 +39,7 @@ import numpy as np
 sys.path.insert(0, os.path.dirname(__file__))
 import annual_radiance as ar  # noqa: E402
 import annual_reference as aref  # noqa: E402
+from annual_accuracy import with_dew_point  # noqa: E402
 
 
 def variants(scene_path, tmp, extra=""):
@@ -59,6 +65,21 @@ def illum_run(exe, scene, weather, tmp, name):
     d = os.path.join(tmp, f"illum-{name}")
     subprocess.run([exe, "annual", scene, "--weather", weather, "--out", d, "--force", "--quiet"], check=True, capture_output=True)
     return np.load(os.path.join(d, "hourly.npy")).astype(float), np.load(os.path.join(d, "direct_sun.npy")).astype(float)
+
+
+def sun_hours(tmp, ra, il, pos, g, y, occ, k_max):
+    """Per sensor of the row at `y` m: the `k_max` occupied hours of the largest direct-sun
+    difference (illum − reference, lx), with illum's sun elevation (hours.csv of the full run)."""
+    import csv
+
+    rows = list(csv.DictReader(open(os.path.join(tmp, "illum-full", "hours.csv"))))
+    print(f"\nRow y = {y} m: the occupied hours of the largest direct-sun difference\n")
+    print("| x m | month-day hour | illum sun elevation ° | illum lx | reference lx |\n|---|---|---|---|---|")
+    for k in np.flatnonzero(np.abs(pos[:g, 1] - y) < 1e-6):
+        d = np.where(occ, il["direct sun"][k] - ra["direct sun"][k], 0.0)
+        for h in np.argsort(-np.abs(d))[:k_max]:
+            r = rows[h]
+            print(f"| {pos[k, 0]:.2f} | {int(r['month']):02d}-{int(r['day']):02d} {r['hour']} | {float(r['sun_elevation_deg']):.3f} | {il['direct sun'][k, h]:.0f} | {ra['direct sun'][k, h]:.0f} |")
 
 
 def illum_parts(exe, scene, weather, tmp, extra=""):
@@ -172,6 +193,8 @@ def main():
     ap.add_argument("--rows", action="store_true", help="per-row tables")
     ap.add_argument("--row", type=float, action="append", default=[], help="per-sensor table of the grid row at this y (m)")
     ap.add_argument("--keep", default=None, help="a folder where the reference's parts are kept between runs")
+    ap.add_argument("--dew-point", type=float, default=None, help="illum's weather with every dew point set to this, °C")
+    ap.add_argument("--sun-hours", type=int, default=0, help="per --row sensor, this many hours of the largest direct-sun difference")
     a = ap.parse_args()
     n0 = len(aref.grid_sensors(a.scene)[0])
     for s in a.settings.split(","):  # a missing matrix fails here, before the long work
@@ -192,7 +215,7 @@ def main():
         skies[name] = p
     rps = [radiance_parts(s, a.cache, skies, n, tmp, env, a.keep and os.path.join(a.keep, f"parts-{s}-{n}.npz")) for s in a.settings.split(",")]
     ra = {k: sum(p[k] for p in rps) / len(rps) for k in rps[0]}
-    il = illum_parts(a.illum, a.scene, weather, tmp, a.extra)
+    il = illum_parts(a.illum, a.scene, with_dew_point(weather, a.dew_point, tmp), tmp, a.extra)
     il = {k: v[:, : ra["total"].shape[1]] for k, v in il.items()}
     hours = np.array([float(r[2]) for r in rows])
     dni = np.array([float(r[3]) for r in rows])
@@ -202,6 +225,8 @@ def main():
         report(il, ra, sel, f"{title}, {sel.sum()} h", pos, g, a.rows)
         for y in a.row:
             row_sensors(il, ra, sel, f"{title}, {sel.sum()} h", pos, g, y)
+    for y in a.row if a.sun_hours else []:
+        sun_hours(tmp, ra, il, pos, g, y, occ, a.sun_hours)
     print(f"\n(temporary files in {tmp})")
 
 

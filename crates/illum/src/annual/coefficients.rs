@@ -139,6 +139,47 @@ pub(super) fn sun_nodes(
     }
 }
 
+/// The points (m) at which a triangular patch's direct light is taken, each of weight
+/// 1/len: `points` 1 gives the centroid; 3 the triangle's degree-2 Gauss rule (barycentric
+/// (2/3, 1/6, 1/6) and its permutations, exact for a quadratic variation over the patch).
+pub(super) fn patch_points(v: &[DVec3; 3], points: usize) -> Vec<DVec3> {
+    if points == 3 {
+        (0..3)
+            .map(|i| (4.0 * v[i] + v[(i + 1) % 3] + v[(i + 2) % 3]) / 6.0)
+            .collect()
+    } else {
+        vec![(v[0] + v[1] + v[2]) / 3.0]
+    }
+}
+
+/// A patch's direct coefficients, the mean over `points` (of [`patch_points`]) of the
+/// interreflected sky grid's (`row[..ki]`), the ground's (`row[ki]`) and the sun nodes'
+/// (`row[ki + 1..]`, towards `sun`) of a receiver of normal `n` there.
+pub(super) fn patch_direct(
+    occ: Option<&Occluders>,
+    grid: &SkyGrid,
+    sun: &[DVec3],
+    points: &[DVec3],
+    n: DVec3,
+    max_pieces: usize,
+    row: &mut [f64],
+) -> Result<(), Fragmented> {
+    let ki = grid.len();
+    let mut sun_row = vec![0.0; sun.len()];
+    for &x in points {
+        row[ki] += sky_and_ground(occ, grid, x, n, max_pieces, &mut row[..ki])?;
+        sun_nodes(occ, sun, x, n, &mut sun_row);
+        for (o, s) in row[ki + 1..].iter_mut().zip(&sun_row) {
+            *o += s;
+        }
+    }
+    if points.len() > 1 {
+        let w = 1.0 / points.len() as f64;
+        row.iter_mut().for_each(|r| *r *= w);
+    }
+    Ok(())
+}
+
 /// The direct daylight coefficients of one receiver (see [`super::sky_grid`]).
 #[derive(Clone, Debug, PartialEq)]
 pub struct DaylightCoefficients {
@@ -331,5 +372,33 @@ mod tests {
         let all = SunNodes::all(grid);
         assert_eq!(all.len(), grid.len());
         assert!((0..grid.len()).all(|k| all.column[k] == k));
+    }
+
+    /// The three-point rule integrates any quadratic over a triangle exactly: the mean of
+    /// 1, x, y, x², xy, y² over the triangle (0, 0), (1, 0), (0, 1) are 1, 1/3, 1/3, 1/6,
+    /// 1/12, 1/6 (∫ xᵃ yᵇ dA = a! b! / (a + b + 2)!, area 1/2); the single point (the
+    /// centroid) only the linear ones (its x² is 1/9).
+    #[test]
+    fn the_three_patch_points_are_exact_for_quadratics() {
+        let v = [DVec3::ZERO, DVec3::X, DVec3::Y];
+        let mean = |pts: &[DVec3], f: &dyn Fn(DVec3) -> f64| {
+            pts.iter().map(|&p| f(p)).sum::<f64>() / pts.len() as f64
+        };
+        let three = patch_points(&v, 3);
+        let one = patch_points(&v, 1);
+        assert_eq!(three.len(), 3);
+        let cases: [(&dyn Fn(DVec3) -> f64, f64); 6] = [
+            (&|_| 1.0, 1.0),
+            (&|p| p.x, 1.0 / 3.0),
+            (&|p| p.y, 1.0 / 3.0),
+            (&|p| p.x * p.x, 1.0 / 6.0),
+            (&|p| p.x * p.y, 1.0 / 12.0),
+            (&|p| p.y * p.y, 1.0 / 6.0),
+        ];
+        for (k, (f, exact)) in cases.iter().enumerate() {
+            assert!((mean(&three, *f) - exact).abs() < 1e-15, "case {k}");
+        }
+        assert!((mean(&one, &|p| p.x) - 1.0 / 3.0).abs() < 1e-15);
+        assert!((mean(&one, &|p| p.x * p.x) - 1.0 / 9.0).abs() < 1e-15);
     }
 }

@@ -1,7 +1,7 @@
 //! The annual engine: [`prepare`] (hourly skies, interreflection solutions per basis
 //! function) and [`AnnualPrepared::illuminance`] (per sensor: coefficients, then every hour).
 
-use super::coefficients::{sky_and_ground, sun_nodes, Fragmented, SunNodes};
+use super::coefficients::{patch_direct, patch_points, sky_and_ground, Fragmented, SunNodes};
 use super::hours::{hours, Hour, Layout, LitHour};
 use super::options::AnnualOptions;
 use super::product::Block;
@@ -292,15 +292,14 @@ impl AnnualPrepared {
         let direct: Vec<Vec<f64>> = patches
             .par_iter()
             .map(|p| {
-                let (x, n) = (p.centroid(), p.normal);
                 let mut row = vec![0.0; basis];
                 if t.on_pane(p) {
                     progress.tick(1);
                     return Ok(row); // a pane reflects only the other patches' light
                 }
-                let g = sky_and_ground(occ, &l.indirect, x, n, self.max_pieces, &mut row[..ki])?;
-                row[ki] = g;
-                sun_nodes(occ, &l.sun.dirs, x, n, &mut row[ki + 1..]);
+                let pts = patch_points(&p.v, self.options.patch_direct_points);
+                let (grid, sun) = (&l.indirect, &l.sun.dirs);
+                patch_direct(occ, grid, sun, &pts, p.normal, self.max_pieces, &mut row)?;
                 progress.tick(1);
                 Ok(row)
             })

@@ -67,6 +67,16 @@ pub struct AnnualOptions {
     pub indirect_sun: Option<SkyGrid>,
     /// Photometric values from Perez 1990 or from the file's illuminance fields.
     pub efficacy: EfficacySource,
+    /// Points per interreflection patch at which its direct light (sky, ground, sun nodes)
+    /// is taken: 1 (the default: the centroid) or 3 (the triangle's degree-2 Gauss rule,
+    /// exact for a direct light that varies quadratically over the patch; about three times
+    /// the patches' direct-light work: `patch_direct_points`, docs/benchmarks.md).
+    #[serde(skip_serializing_if = "is_one")]
+    pub patch_direct_points: usize,
+}
+
+fn is_one(n: &usize) -> bool {
+    *n == 1
 }
 
 impl Default for AnnualOptions {
@@ -81,6 +91,7 @@ impl Default for AnnualOptions {
             indirect_sky: SkyGrid::new(10),
             indirect_sun: None,
             efficacy: EfficacySource::Perez1990,
+            patch_direct_points: 1,
         }
     }
 }

@@ -5,7 +5,7 @@ use super::{SceneError, SceneKey};
 use crate::annual::{AnnualOptions, EfficacySource, Shading, SkyGrid};
 
 /// The keys of `[annual]`.
-pub const ANNUAL_KEYS: [SceneKey; 14] = [
+pub const ANNUAL_KEYS: [SceneKey; 15] = [
     SceneKey::new(
         "occupied_start_h",
         "h",
@@ -70,7 +70,7 @@ pub const ANNUAL_KEYS: [SceneKey; 14] = [
     SceneKey::new(
         "indirect_sky_rings",
         "",
-        "6",
+        "10",
         "rings of the interreflected sky and sun grid",
     ),
     SceneKey::new(
@@ -84,6 +84,12 @@ pub const ANNUAL_KEYS: [SceneKey; 14] = [
         "",
         "\"perez\"",
         "\"perez\" (Perez et al. 1990 efficacies) or \"weather\" (the file's illuminance fields)",
+    ),
+    SceneKey::new(
+        "patch_direct_points",
+        "",
+        "1",
+        "points per interreflection patch for its direct light: 1 (the centroid) or 3 (Gauss points, exact for a quadratic variation; more CPU)",
     ),
 ];
 
@@ -213,6 +219,17 @@ pub(super) fn parse_annual(
                 tb.line_of_key("efficacy"),
                 "efficacy",
                 format!("'{other}': expected \"perez\" or \"weather\""),
+            ))
+        }
+    };
+    o.patch_direct_points = match tb.int_opt("patch_direct_points")? {
+        None => 1,
+        Some(n @ (1 | 3)) => n as usize,
+        Some(n) => {
+            return Err(tb.err_at(
+                tb.line_of_key("patch_direct_points"),
+                "patch_direct_points",
+                format!("must be 1 or 3, found {n}"),
             ))
         }
     };

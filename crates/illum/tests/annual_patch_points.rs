@@ -1,0 +1,71 @@
+//! `[annual] patch_direct_points`: the interreflection patches' direct light at the centroid
+//! (1, the default) or at the triangle's three Gauss points (3).
+
+mod common;
+
+use common::{parse, weather};
+use illum::annual::{self, SkyGrid};
+use illum::progress::Silent;
+use illum::scene;
+use std::path::Path;
+
+/// The key is read (1 by default, 3 accepted) and any other count is refused with its line
+/// and key.
+#[test]
+fn the_key_is_read_and_checked() {
+    let base = "[[point]]\nposition = [0, 0, 0]\n[annual]\n";
+    assert_eq!(parse(base).annual.unwrap().patch_direct_points, 1);
+    let o = parse(&format!("{base}patch_direct_points = 3\n"))
+        .annual
+        .unwrap();
+    assert_eq!(o.patch_direct_points, 3);
+    for bad in ["patch_direct_points = 2", "patch_direct_points = 0"] {
+        let e = scene::parse(
+            &format!("{base}{bad}\n"),
+            Path::new("t.toml"),
+            Path::new("."),
+        )
+        .unwrap_err();
+        assert_eq!(
+            (e.line, scene::scene_key(&e)),
+            (4, "patch_direct_points"),
+            "{e}"
+        );
+    }
+}
+
+/// Mean over the hours and sensors of examples/annual.toml's room (a 3 × 4 grid and its
+/// point) at `area` m² patches and `points` per patch, lx.
+fn mean_lx(area: f64, points: usize) -> f64 {
+    let text = std::fs::read_to_string(
+        Path::new(env!("CARGO_MANIFEST_DIR")).join("../../examples/annual.toml"),
+    )
+    .unwrap();
+    let mut sc = parse(&text.replace("spacing = 0.5", "points = [3, 4]"));
+    sc.calc.radiosity.max_patch_area = area;
+    let mut o = sc.annual.unwrap();
+    o.indirect_sky = SkyGrid::new(3);
+    o.sky = SkyGrid::new(6);
+    o.shading = None;
+    o.patch_direct_points = points;
+    let w = weather(30, 600.0, 150.0);
+    let p = annual::prepare(&sc, &w, &o, &Silent).unwrap();
+    let h = p.illuminance(0..p.sensor_count(), &Silent).unwrap();
+    h.total.iter().map(|&x| x as f64).sum::<f64>() / h.total.len() as f64
+}
+
+/// The patches' direct light varies over a 2 m² patch of the side-lit room (the floor and
+/// ceiling by the window most): the three points bring the coarse mesh's mean closer to the
+/// fine (0.25 m²) mesh's than the centroid does (measured: 1764.8 lx at the centroid, 1722.7
+/// at the Gauss points, 1736.8 fine: the error halved, overshooting), and change a fine mesh
+/// less than a coarse one (fine: 1735.7 at the centroid, 1736.8 at the Gauss points).
+#[test]
+fn three_points_bring_a_coarse_mesh_closer_to_a_fine_one() {
+    let fine = mean_lx(0.25, 3);
+    let (c1, c3) = (mean_lx(2.0, 1), mean_lx(2.0, 3));
+    let f1 = mean_lx(0.25, 1);
+    let (e1, e3) = ((c1 - fine).abs(), (c3 - fine).abs());
+    assert!(e3 < e1, "coarse: centroid {c1} vs Gauss {c3}, fine {fine}");
+    let (df, dc) = ((f1 - fine).abs(), (c1 - c3).abs());
+    assert!(df < 0.5 * dc, "fine {f1} vs {fine}; coarse {c1} vs {c3}");
+}

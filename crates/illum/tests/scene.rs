@@ -272,6 +272,27 @@ fn errors_name_table_key_and_line() {
     }
 }
 
+/// Of two unknown tables the error names the first in the file (the parsed table sorts its
+/// keys: `[[surfac]]` before `[[boxes]]` was reported as `[[boxes]]`, line 3).
+#[test]
+fn of_two_unknown_tables_the_first_written_is_named() {
+    let e = scene("[[surfac]]\nname = \"a\"\n[[boxes]]\nname = \"b\"\n").unwrap_err();
+    assert_eq!(e.line, 1, "{e}");
+    assert_eq!(e.field, "[[surfac]]", "{e}");
+    let e = scene("[zeta]\nx = 1\n[alpha]\nx = 1\n").unwrap_err();
+    assert_eq!((e.line, e.field.as_str()), (1, "[zeta]"), "{e}");
+}
+
+/// A number out of range is printed as the shortest text that reads back to it, in exponent
+/// form when it is huge or tiny: −1e150, not a 151-digit integer.
+#[test]
+fn huge_numbers_in_messages_are_in_exponent_form() {
+    let e = scene("[[box]]\nmin = [0, 0, 0]\nmax = [1, 1, 1]\nreflectance = -1e150\n").unwrap_err();
+    assert!(e.message.ends_with("found -1e150"), "{e}");
+    let e = scene("[[box]]\nmin = [0, 0, 0]\nmax = [1, 1, 1]\nreflectance = 1.5\n").unwrap_err();
+    assert!(e.message.ends_with("found 1.5"), "{e}");
+}
+
 /// A value given in a light's own emission (intensity, luminance, illuminance) is used as
 /// given: the light is bit for bit the one built directly with that value.
 #[test]

@@ -691,6 +691,9 @@ fn top_level<'a, 'i>(root: &'a DeTable<'i>, src: &Source) -> Result<TopLevel<'a,
         rooms: Vec::new(),
         checks: Vec::new(),
     };
+    if let Some(e) = first_unknown_table(root, src) {
+        return Err(e);
+    }
     for (k, v) in root.iter() {
         let key = k.get_ref().as_ref();
         let line = src.line(k.span().start);
@@ -740,31 +743,68 @@ fn top_level<'a, 'i>(root: &'a DeTable<'i>, src: &Source) -> Result<TopLevel<'a,
                 top.surfaces
                     .push((kind, array_of_tables(v, other, line, src)?));
             }
-            other => {
-                // Quoted as written: `[[name]]` for an array of tables, `[name]` otherwise.
-                let quote = |name: &str, array: bool| match array {
-                    true => format!("[[{name}]]"),
-                    false => format!("[{name}]"),
-                };
-                // A quoted name (`[["surfac"]]`) keeps its quotes, as the file has it.
-                let raw = src.text.get(k.span()).unwrap_or("").trim();
-                let name = if raw.starts_with(['"', '\'']) {
-                    raw
-                } else {
-                    other
-                };
-                let written = quote(name, matches!(v.get_ref(), DeValue::Array(_)));
-                let hint = value::suggest(other, TOP_LEVEL)
-                    .map(|t| {
-                        let single = ["scene", "calc", "annual"].contains(&t);
-                        format!(" (did you mean {}?)", quote(t, !single))
-                    })
-                    .unwrap_or_default();
-                return Err(src.error(line, &written, "", format!("unknown table{hint}: a scene has [scene], [calc], [annual], [[light]], [[array]], [[grid]], [[point]], [[observer]], [[viewpoint]], [[surface]], [[box]], [[mesh]], [[room]], [[task]], [[escape_route]] and [[anti_panic]]")));
-            }
+            _ => return Err(unknown_table(k, v, src)),
         }
     }
     Ok(top)
+}
+
+/// Whether `key` names a top-level table a scene has.
+fn known_table(key: &str) -> bool {
+    let arrays = [
+        "scene",
+        "calc",
+        "annual",
+        "viewpoint",
+        "light",
+        "array",
+        "observer",
+        "grid",
+        "point",
+        "room",
+    ];
+    arrays.contains(&key)
+        || compliance::TABLES.contains(&key)
+        || SurfaceKind::from_name(key).is_some()
+}
+
+/// The first of the unknown top-level tables in file order (the parsed table keeps its keys
+/// sorted, so the first one met is not always the first one written), or `None`.
+fn first_unknown_table(root: &DeTable, src: &Source) -> Option<SceneError> {
+    root.iter()
+        .filter(|(k, _)| !known_table(k.get_ref().as_ref()))
+        .min_by_key(|(k, _)| k.span().start)
+        .map(|(k, v)| unknown_table(k, v, src))
+}
+
+/// The error of an unknown top-level table, named as the file writes it (`[[boxes]]`,
+/// `[["surfac"]]`, `[calcs]`), with the nearest known name when one is close.
+fn unknown_table(
+    k: &toml::Spanned<std::borrow::Cow<'_, str>>,
+    v: &toml::Spanned<DeValue<'_>>,
+    src: &Source,
+) -> SceneError {
+    let other = k.get_ref().as_ref();
+    // Quoted as written: `[[name]]` for an array of tables, `[name]` otherwise.
+    let quote = |name: &str, array: bool| match array {
+        true => format!("[[{name}]]"),
+        false => format!("[{name}]"),
+    };
+    // A quoted name (`[["surfac"]]`) keeps its quotes, as the file has it.
+    let raw = src.text.get(k.span()).unwrap_or("").trim();
+    let name = if raw.starts_with(['"', '\'']) {
+        raw
+    } else {
+        other
+    };
+    let written = quote(name, matches!(v.get_ref(), DeValue::Array(_)));
+    let hint = value::suggest(other, TOP_LEVEL)
+        .map(|t| {
+            let single = ["scene", "calc", "annual"].contains(&t);
+            format!(" (did you mean {}?)", quote(t, !single))
+        })
+        .unwrap_or_default();
+    src.error(src.line(k.span().start), &written, "", format!("unknown table{hint}: a scene has [scene], [calc], [annual], [[light]], [[array]], [[grid]], [[point]], [[observer]], [[viewpoint]], [[surface]], [[box]], [[mesh]], [[room]], [[task]], [[escape_route]] and [[anti_panic]]"))
 }
 
 /// `[scene] units`: metres per length unit of the file.
@@ -926,7 +966,7 @@ fn parse_calc(tb: &Table) -> Result<CalcOptions, SceneError> {
             return Err(tb.err_at(
                 tb.line_of_key("tolerance"),
                 "tolerance",
-                format!("must be between 0 and 1 (a relative error), found {t}"),
+                format!("must be between 0 and 1 (a relative error), found {}", crate::units::format_number(t)),
             ));
         }
         c.shadow.tolerance = t;

@@ -297,7 +297,7 @@ fn reflectance_spectrum(
         return Err(tb.err_at(
             line,
             key,
-            format!("a reflectance must be at least 0 and below 1 at every wavelength, found {r} (percent? divide by 100)"),
+            format!("a reflectance must be at least 0 and below 1 at every wavelength, found {} (percent? divide by 100)", crate::units::format_number(*r)),
         ));
     }
     let y = luminous_reflectance(&s);

@@ -251,6 +251,18 @@ pub fn refuse_empty(path: &Path) -> CliResult {
     Ok(())
 }
 
+/// An empty path given to the output option `option` (`--json ''`, `--out ''`, `-o ''`) is a
+/// usage error (exit 2) that names the option and what it takes (`wanted`: "a file name, or -
+/// for stdout"), refused before anything is read.
+pub fn refuse_empty_option(path: &Path, option: &str, wanted: &str) -> CliResult {
+    if path.as_os_str().is_empty() {
+        return Err(CliError::usage(format!(
+            "empty output path for {option}: give {wanted}"
+        )));
+    }
+    Ok(())
+}
+
 /// Creates and removes a temporary file in `dir`: the only sure test that it is writable.
 /// An existing file `what` (given `--force`) is named as one that cannot be replaced: it is
 /// replaced by a temporary written beside it.

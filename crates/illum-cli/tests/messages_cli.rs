@@ -147,21 +147,35 @@ fn an_empty_output_path_is_a_usage_error() {
     assert_eq!(o.status.code(), Some(2), "{e}");
     assert_eq!(
         e.trim_end(),
-        "illum: error: empty output path: give a file name (or - for stdout where the command allows it)"
+        "illum: error: empty output path for --json: give a file name, or - for stdout"
     );
-    // `--out ''`, `render -o ''` and `--false-colour ''` get the same message.
-    for args in [
-        &["calc", &scene, "--out", ""][..],
-        &["annual", &scene, "--weather", "w.epw", "--out", ""][..],
-        &["render", &scene, "-o", ""][..],
-        &["render", &scene, "--false-colour", ""][..],
+    // `--out ''`, `render -o ''` and `--false-colour ''` name their option too.
+    for (args, want) in [
+        (&["calc", &scene, "--out", ""][..], "for --out: give a directory"),
+        (
+            &["annual", &scene, "--weather", "w.epw", "--out", ""][..],
+            "for --out: give a directory",
+        ),
+        (
+            &["annual", &scene, "--weather", "w.epw", "--json", ""][..],
+            "for --json: give a file name, or - for stdout",
+        ),
+        (
+            &["render", &scene, "-o", ""][..],
+            "for -o/--output: give a picture's file name",
+        ),
+        (
+            &["render", &scene, "--false-colour", ""][..],
+            "for --false-colour: give a picture's file name",
+        ),
     ] {
         let o = illum(args);
         let e = stderr(&o);
         assert_eq!(o.status.code(), Some(2), "{args:?}: {e}");
-        assert!(
-            e.starts_with("illum: error: empty output path: give a file name"),
-            "{args:?}: {e}"
+        assert_eq!(
+            e.trim_end(),
+            format!("illum: error: empty output path {want}"),
+            "{args:?}"
         );
     }
 }

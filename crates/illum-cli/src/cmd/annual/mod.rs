@@ -53,7 +53,10 @@ impl From<annual::AnnualError> for Failed {
 /// Runs the command.
 pub fn run(a: &AnnualArgs) -> CliResult {
     if let Some(dir) = &a.out {
-        output::refuse_empty(dir)?;
+        output::refuse_empty_option(dir, "--out", "a directory")?;
+    }
+    if let Some(f) = &a.json {
+        output::refuse_empty_option(Path::new(f), "--json", "a file name, or - for stdout")?;
     }
     let scene = scene::load(&a.scene).map_err(CliError::input)?;
     let weather = Weather::read(&a.weather).map_err(CliError::input)?;

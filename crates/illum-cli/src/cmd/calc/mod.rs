@@ -55,6 +55,12 @@ pub(crate) fn surface_scale(s: &str) -> CliResult<illum_plot::contour::SurfaceSc
 
 /// Runs the command.
 pub fn run(a: &CalcArgs) -> CliResult {
+    if let Some(dir) = &a.out {
+        output::refuse_empty_option(dir, "--out", "a directory")?;
+    }
+    if let Some(f) = &a.json {
+        output::refuse_empty_option(Path::new(f), "--json", "a file name, or - for stdout")?;
+    }
     let scene = scene::load(&a.scene).map_err(CliError::input)?;
     // Outputs are checked before computing; none may replace a file the scene reads.
     let inputs: Vec<&Path> = std::iter::once(a.scene.as_path())

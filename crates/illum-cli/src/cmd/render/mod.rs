@@ -133,8 +133,11 @@ fn scale_of(a: &RenderArgs, image: &Image) -> FalseColour {
 }
 
 fn check_arguments(a: &RenderArgs) -> CliResult {
-    for p in a.output.iter().chain(&a.false_colour) {
-        output::refuse_empty(p)?;
+    for p in &a.output {
+        output::refuse_empty_option(p, "-o/--output", "a picture's file name")?;
+    }
+    if let Some(p) = &a.false_colour {
+        output::refuse_empty_option(p, "--false-colour", "a picture's file name")?;
     }
     if a.output.is_empty() && a.false_colour.is_none() && !a.json {
         return Err(CliError::usage(

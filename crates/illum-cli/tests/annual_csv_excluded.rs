@@ -46,6 +46,13 @@ fn csv_marks_the_sensors_inside_a_box_as_excluded() {
         t.contains("workplane: 4 of 96 sensors excluded (inside or on 'desk'; the figures are over the others)"),
         "{t}"
     );
+    // As `illum calc`, the warnings on stderr and in results.json say so too.
+    let warning = "grid 'workplane': 4 of 96 sensors are excluded (inside or on 'desk'): they are left out of its sDA, ASE, mean DA and UDI (their values stay in the CSV and the hourly matrices)";
+    assert!(
+        stderr(&o).contains(&format!("illum: warning: {warning}")),
+        "{}",
+        stderr(&o)
+    );
     let csv = std::fs::read_to_string(out.join("workplane_annual.csv")).unwrap();
     let mut lines = csv.lines().skip(1);
     let header: Vec<&str> = lines.next().unwrap().split(',').collect();
@@ -71,5 +78,7 @@ fn csv_marks_the_sensors_inside_a_box_as_excluded() {
         .map(|v| v.as_u64().unwrap())
         .collect();
     assert_eq!(listed, marked);
+    let warnings = j["warnings"].as_array().unwrap();
+    assert!(warnings.iter().any(|w| w == warning), "{warnings:?}");
     let _ = std::fs::remove_dir_all(&dir);
 }

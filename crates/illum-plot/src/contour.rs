@@ -583,7 +583,8 @@ pub fn false_colour_svg(
 pub struct FixedScale<'a> {
     /// The top of the scale, in the values' unit (a value above it takes the top colour).
     pub top: f64,
-    /// The note line stating the scale ("colour scale fixed at 0–100 %").
+    /// The note stating the scale ("colour scale fixed at 0–100 %"); lines after a `\n`
+    /// are drawn below it, each on its own row.
     pub note: &'a str,
     /// What the masked cells are, for the note line under the plan; when some cell is
     /// masked, they are drawn grey and hatched ([`EXCLUDED_PATTERN`]), unlike the white
@@ -651,7 +652,9 @@ fn false_colour_with(
     if let Some(s) = fixed {
         // Room for the scale's note, the excluded cells' line, the mark's and the glazing's.
         let glazing = crate::rooms::legend(f.rooms, f.tasks).matches('\n').count();
-        l.height += 38.0 + 19.0 * (glazing + usize::from(s.mark.is_some())) as f64;
+        // A note of several lines (the annual maps' partial year) takes one row each.
+        let more = s.note.matches('\n').count();
+        l.height += 38.0 + 19.0 * (glazing + more + usize::from(s.mark.is_some())) as f64;
     }
     let mut svg = Svg::new(width, l.height);
     let hi = f.kept().fold(0.0, f64::max);

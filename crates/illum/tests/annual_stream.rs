@@ -47,8 +47,9 @@ max_patch_area = 4.0
 }
 
 /// A weather file of fewer than 8760 hours (six days) is flagged in the results' warnings
-/// with the hours it covers; its grids say which EN 17037 checks fail (none only at the high
-/// level).
+/// with the hours it covers; EN 17037 (defined over a year's daylight hours) is not assessed
+/// and the warnings say why; ASE1000,250h cannot be above 0 % over 60 occupied hours, and
+/// the warnings say that too.
 #[test]
 fn a_partial_year_is_warned_in_the_results() {
     let (sc, o) = l_room();
@@ -66,14 +67,65 @@ fn a_partial_year_is_warned_in_the_results() {
     );
     assert!(!p.warnings().iter().any(|x| x.starts_with(want)));
     let g = &r.grids[0];
-    let high = g.en17037_level == Some(annual::En17037Level::High);
-    assert_eq!(high, g.en17037_shortfall.is_empty(), "{g:?}");
+    assert_eq!(g.en17037_level, None, "{g:?}");
+    assert!(g.en17037_shortfall.is_empty(), "{g:?}");
+    let why = "EN 17037 not assessed: the weather file covers 144 hours (6 days), not a year: the standard's daylight hours are half of a year's 8760 records";
+    assert!(r.warnings.iter().any(|x| x == why), "{:?}", r.warnings);
+    assert_eq!(g.metrics.ase_percent, Some(0.0));
+    let ase = "ASE1000,250h is 0 % whatever the room: a sensor counts with more than 250 occupied hours of direct sun above 1000 lx, and only ";
+    let got: Vec<&String> = r.warnings.iter().filter(|x| x.starts_with(ase)).collect();
+    assert_eq!(got.len(), 1, "{:?}", r.warnings);
+    assert!(got[0].ends_with(" of the weather file's 60 occupied hours have direct normal light above 1000 lx"), "{}", got[0]);
     assert_eq!(annual::partial_year_warning(8760), None);
     assert!(annual::partial_year_warning(8759).is_some());
     let one_day = annual::partial_year_warning(24).unwrap();
     assert!(one_day.contains("24 hours (1 day),"), "{one_day}");
     let half_day = annual::partial_year_warning(12).unwrap();
     assert!(half_day.contains("12 hours (0.5 days),"), "{half_day}");
+}
+
+/// ASE's 250 h are out of reach when the occupied hours whose direct normal light exceeds
+/// 1000 lx number 250 or fewer (a sensor's direct sun is never above it), and in reach at 251.
+#[test]
+fn ase_out_of_reach_is_counted_from_the_direct_normal_light() {
+    let hour = |occupied: bool, dn: f64| annual::Hour {
+        month: 6,
+        day: 1,
+        hour: 13,
+        mid_unix_s: 0.0,
+        occupied,
+        sun_elevation_deg: 60.0,
+        direct_normal: dn,
+        diffuse_horizontal: 100.0,
+    };
+    let o = annual::Options::default();
+    let mut hours = vec![hour(true, 1000.5); 250];
+    hours.extend(vec![hour(true, 1000.0); 30]);
+    hours.extend(vec![hour(false, 5000.0); 30]);
+    let w = annual::ase_unreachable(&hours, &o, "lx").expect("250 sunny occupied hours: out of reach");
+    assert!(w.ends_with("only 250 of the weather file's 280 occupied hours have direct normal light above 1000 lx"), "{w}");
+    hours.push(hour(true, 1001.0));
+    assert_eq!(annual::ase_unreachable(&hours, &o, "lx"), None);
+}
+
+/// EN 17037 is assessed on a year with daylight only: not on 8759 records, nor on a year
+/// of 8760 records none of which has light (a polar night or a file of zeros).
+#[test]
+fn en17037_needs_a_year_with_daylight() {
+    let w = |hours, daylit_hours| annual::WeatherSummary {
+        site: "x".into(),
+        latitude_deg: 80.0,
+        longitude_deg: 0.0,
+        time_zone_h: 0.0,
+        hours,
+        daylit_hours,
+        occupied_hours: 0,
+    };
+    assert_eq!(annual::en17037_not_assessed(&w(8760, 1)), None);
+    let day = annual::en17037_not_assessed(&w(24, 0)).unwrap();
+    assert!(day.starts_with("the weather file covers 24 hours (1 day), not a year"), "{day}");
+    let dark = annual::en17037_not_assessed(&w(8760, 0)).unwrap();
+    assert_eq!(dark, "none of the weather file's 8760 records has daylight (the sun up and light in the file)");
 }
 
 #[test]
@@ -233,4 +285,38 @@ fn results_name_the_excluded_sensors() {
     let h = p.illuminance(0..p.sensor_count(), &Silent).unwrap();
     let r = p.results(&sc.name, &h).unwrap();
     assert_eq!(r.grids[0].excluded_points, want);
+}
+
+/// A grid whose every sensor lies inside a box: the warning names the box (its figures are
+/// then over all of them); a grid with some sensors off the floor says how many and why.
+#[test]
+fn excluded_sensors_are_warned_about_with_their_solids() {
+    let sc = parse(
+        r#"
+[[box]]
+name = "plinth"
+min = [0.0, 0.0, 0.0]
+max = [2.0, 2.0, 1.0]
+[[grid]]
+name = "buried"
+corner = [0.5, 0.5, 0.5]
+edge1 = [1.0, 0.0, 0.0]
+edge2 = [0.0, 1.0, 0.0]
+points = [2, 2]
+"#,
+    );
+    let (_, groups) = annual::sensors(&sc);
+    let w = annual::excluded_warnings(&sc, &groups);
+    assert_eq!(
+        w,
+        ["grid 'buried': all its 4 sensors are excluded (inside or on 'plinth'); its figures are over all of them"]
+    );
+    let (sc, _) = l_room();
+    let (_, groups) = annual::sensors(&sc);
+    let w = annual::excluded_warnings(&sc, &groups);
+    assert_eq!(w.len(), 1, "{w:?}");
+    assert!(
+        w[0].contains("grid 'r workplane': 9 of 25 sensors are excluded (off the room's floor): they are left out of its sDA, ASE, mean DA and UDI"),
+        "{w:?}"
+    );
 }

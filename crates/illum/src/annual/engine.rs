@@ -183,6 +183,7 @@ pub fn prepare(
         ));
     }
     warnings.extend(crate::calc::points_inside_solids(scene));
+    warnings.extend(super::results::excluded_warnings(scene, &groups));
     progress.stage("hourly skies");
     let sun = match options.indirect_sun {
         Some(g) => SunNodes::band(g, weather.site.latitude_deg),

@@ -62,7 +62,10 @@ pub use metrics::{
 };
 pub use options::SKY_RINGS_COSTLY;
 pub use options::{AnnualOptions, EfficacySource, Shading, SUN_RINGS_COSTLY};
-pub use results::{dark_grid_warning, partial_year_warning, YEAR_HOURS};
+pub use results::{
+    ase_unreachable, dark_grid_warning, en17037_not_assessed, excluded_warnings,
+    partial_year_warning, YEAR_HOURS,
+};
 pub use results::{
     en17037_daylight_hours, run, AnnualResults, Discretisation, GridResults, PointResults,
     WeatherSummary,

@@ -366,7 +366,11 @@ impl<'a> Gather<'a> {
         let mut points = Vec::new();
         let mut warnings = p.warnings().to_vec();
         warnings.extend(partial_year_warning(p.weather_summary.hours));
-        let any_daylight = self.daylight.iter().any(|&d| d);
+        let not_assessed = en17037_not_assessed(&p.weather_summary);
+        if let (Some(why), true) = (&not_assessed, p.groups().iter().any(|g| g.grid.is_some())) {
+            warnings.push(format!("EN 17037 not assessed: {why}"));
+        }
+        let any_daylight = not_assessed.is_none() && self.daylight.iter().any(|&d| d);
         for (((g, (tally, en, sensors)), shaded_hours), counted) in p
             .groups()
             .iter()
@@ -382,13 +386,6 @@ impl<'a> Gather<'a> {
                 };
                 let excluded_points: Vec<usize> =
                     (0..counted.len()).filter(|&k| !counted[k]).collect();
-                if !g.excluded.is_empty() && g.excluded.iter().all(|&x| x) {
-                    warnings.push(format!(
-                        "grid {}: all its {} sensors are inside solids or off the room's floor; its figures are over all of them",
-                        g.name,
-                        g.excluded.len()
-                    ));
-                }
                 let metrics = tally.finish(&g.name, sensors)?;
                 let occupied = self.occupied.iter().filter(|&&o| o).count();
                 warnings.extend(dark_grid_warning(&metrics, occupied));
@@ -406,6 +403,13 @@ impl<'a> Gather<'a> {
                     metrics,
                 });
             }
+        }
+        if grids.iter().any(|g| g.metrics.ase_percent.is_some()) {
+            warnings.extend(ase_unreachable(
+                p.hours(),
+                &p.options().metrics,
+                p.quantity().unit(),
+            ));
         }
         Ok(AnnualResults {
             scene: scene_name.to_string(),
@@ -441,7 +445,78 @@ pub fn partial_year_warning(hours: usize) -> Option<String> {
     })
 }
 
-/// `hours` as days, to one decimal (whole days without one).
+/// The warning for an ASE that is 0 % whatever the room: a sensor counts when it gets direct
+/// sun above `ase_threshold_lx` in more than `ase_hours` occupied hours, and its direct sun is
+/// never above the weather's direct normal illuminance, so the occupied hours whose direct
+/// normal value exceeds the threshold must number more than `ase_hours` (`unit`: the
+/// scene's, "lx" or "W/m2", for the message).
+pub fn ase_unreachable(hours: &[super::Hour], o: &metrics::Options, unit: &str) -> Option<String> {
+    let occupied = hours.iter().filter(|h| h.occupied).count();
+    let sunny = hours
+        .iter()
+        .filter(|h| h.occupied && h.daylight() && h.direct_normal > o.ase_threshold_lx)
+        .count();
+    (sunny as f64 <= o.ase_hours).then(|| {
+        let (lx, h) = (
+            crate::units::format_number(o.ase_threshold_lx),
+            crate::units::format_number(o.ase_hours),
+        );
+        format!(
+            "ASE{lx},{h}h is 0 % whatever the room: a sensor counts with more than {h} occupied hours of direct sun above {lx} {unit}, and only {sunny} of the weather file's {occupied} occupied hours have direct normal light above {lx} {unit}"
+        )
+    })
+}
+
+/// The warnings for the grids with sensors left out of their figures (inside or on a solid,
+/// or off the room's floor; `groups` as [`super::sensors`] gives them), naming why
+/// ([`crate::calc::exclusion_reasons`]: the solids by name, the floor). When every sensor of
+/// a grid is, its figures are over all of them, and the warning says so.
+pub fn excluded_warnings(scene: &Scene, groups: &[super::SensorGroup]) -> Vec<String> {
+    let grids = groups.iter().filter(|g| g.grid.is_some());
+    grids
+        .zip(scene.grids.iter().enumerate())
+        .filter_map(|(g, (k, grid))| {
+            let n = g.excluded.iter().filter(|&&x| x).count();
+            if n == 0 {
+                return None;
+            }
+            let why = crate::calc::exclusion_reasons(scene, k, grid).join("; ");
+            let total = g.excluded.len();
+            Some(if n == total {
+                format!(
+                    "grid '{}': all its {total} sensors are excluded ({why}); its figures are over all of them",
+                    g.name
+                )
+            } else {
+                format!(
+                    "grid '{}': {n} of {total} sensors are excluded ({why}): they are left out of its sDA, ASE, mean DA and UDI (their values stay in the CSV and the hourly matrices)",
+                    g.name
+                )
+            })
+        })
+        .collect()
+}
+
+/// Why EN 17037's levels are not assessed on this weather, or `None` when they are: the
+/// standard's daylight hours are half of a year's records, so it needs a whole year
+/// (`YEAR_HOURS` records or more) with daylight in it.
+pub fn en17037_not_assessed(w: &WeatherSummary) -> Option<String> {
+    if w.hours < YEAR_HOURS {
+        Some(format!(
+            "the weather file covers {} ({}), not a year: the standard's daylight hours are half of a year's {YEAR_HOURS} records",
+            crate::units::count(w.hours, "hour", "hours"),
+            days(w.hours)
+        ))
+    } else if w.daylit_hours == 0 {
+        Some(format!(
+            "none of the weather file's {} records has daylight (the sun up and light in the file)",
+            w.hours
+        ))
+    } else {
+        None
+    }
+}
+
 /// The warning for a grid none of whose sensors gets any light in the occupied hours
 /// (`occupied` of them), probably a mistake: no opening or pane lets the sky in, or the
 /// grid lies outside the room it was meant for.

@@ -4,7 +4,7 @@
 //! (sensors × hours, float32 .npy: total after the shading rule, and the direct sun alone)
 //! and `hours.csv` naming their columns.
 
-use super::summary::fixed;
+use super::summary::{fixed, partial_year};
 use crate::cmd::calc::files::{file_name, oriented, outlines};
 use crate::error::{CliError, CliResult};
 use crate::output::{self, Streamed};
@@ -41,17 +41,41 @@ const MAPS: [MapSpec; 3] = [
 const EXCLUDED: &str = "excluded sensors (inside solids or off the floor)";
 
 /// A map's fixed colour scale (top, and the note stating it): 0–100 % for DA and UDI, 0 to
-/// the year's `occupied` hours for the ASE hours (the most a sensor can have).
-fn map_scale(unit: &str, occupied: usize) -> (f64, String) {
+/// the weather's `occupied` hours for the ASE hours (the most a sensor can have; those of
+/// a year, or of the part of one the file covers when it has fewer than 8760 `hours`).
+fn map_scale(unit: &str, occupied: usize, hours: usize) -> (f64, String) {
     if unit == "%" {
         (100.0, "colour scale fixed at 0–100 %".into())
     } else {
         let top = occupied.max(1);
+        let of = if partial_year(hours).is_empty() {
+            "the year".to_string()
+        } else {
+            "the weather file, a partial year".to_string()
+        };
         (
             top as f64,
-            format!("colour scale fixed at 0–{top} h (the occupied hours of the year)"),
+            format!("colour scale fixed at 0–{top} h (the occupied hours of {of})"),
         )
     }
+}
+
+/// The maps' first note line for a weather file of fewer than a year's `hours`.
+fn partial_note(hours: usize) -> String {
+    format!(
+        "a partial year: {hours} of {} hours, the figures over these hours only (not annual metrics)",
+        illum::annual::YEAR_HOURS
+    )
+}
+
+/// The ASE map's note when its limit (`ase_hours`) is not below the scale's `top` (the
+/// occupied hours): no line or tick is drawn, and a second line says why.
+fn unreachable_note(scale_note: &str, o: &illum::annual::Options, top: f64) -> String {
+    format!(
+        "{scale_note}\nthe ASE limit, {} h, is not below the {} occupied hours: no sensor can exceed it (no line or tick drawn)",
+        fixed(o.ase_hours, 0),
+        fixed(top, 0)
+    )
 }
 
 /// A map's title with the thresholds it was computed for (a picture read on its own):
@@ -131,9 +155,14 @@ fn csv(
     sensors: &[illum::illuminance::Receiver],
     m: &[SensorMetrics],
     excluded: &[usize],
+    hours: usize,
 ) -> String {
+    let head = match hours < illum::annual::YEAR_HOURS {
+        false => "annual figures per sensor over the occupied hours".to_string(),
+        true => format!("figures per sensor over the occupied hours (a partial year: {hours} of {} hours; not annual metrics)", illum::annual::YEAR_HOURS),
+    };
     let mut t = format!(
-        "# {name}: annual figures per sensor over the occupied hours\nx_m,y_m,z_m,da_percent,cda_percent,udi_below_100_percent,udi_100_300_percent,udi_300_3000_percent,udi_above_3000_percent,ase_hours,sun_hours,mean_{unit},excluded\n"
+        "# {name}: {head}\nx_m,y_m,z_m,da_percent,cda_percent,udi_below_100_percent,udi_100_300_percent,udi_300_3000_percent,udi_above_3000_percent,ase_hours,sun_hours,mean_{unit},excluded\n"
     );
     let mut left_out = vec![false; sensors.len()];
     for &k in excluded {
@@ -274,7 +303,7 @@ pub fn write_out(
         let sensors = &p.sensors()[group.sensors.clone()];
         files.push((
             format!("{base}_annual.csv"),
-            csv(name, unit, sensors, &metrics, &excluded).into_bytes(),
+            csv(name, unit, sensors, &metrics, &excluded, results.weather.hours).into_bytes(),
         ));
         if let Some(g) = &group.grid {
             for (suffix, what, u, value) in MAPS {
@@ -296,12 +325,21 @@ pub fn write_out(
                 } else {
                     group.excluded.clone()
                 };
-                let mark = (suffix == "ase").then(|| ase_mark(shown, &results.options.metrics));
+                let w = &results.weather;
+                let (top, mut note) = map_scale(u, w.occupied_hours, w.hours);
+                let o_m = &results.options.metrics;
+                let reachable = o_m.ase_hours < top;
+                let mark = (suffix == "ase" && reachable).then(|| ase_mark(shown, o_m));
+                if suffix == "ase" && !reachable {
+                    note = unreachable_note(&note, o_m, top);
+                }
+                if !partial_year(w.hours).is_empty() {
+                    note = format!("{}\n{note}", partial_note(w.hours));
+                }
                 let mut o = oriented(g, values, Vec::new(), outlines(scene, g))
                     .masked(g, mask)
                     .with_rooms(scene, g);
                 super::glazing::add(&mut o, scene, g);
-                let (top, note) = map_scale(u, results.weather.occupied_hours);
                 let scale = FixedScale {
                     top,
                     note: &note,

@@ -20,12 +20,40 @@ fn signed_angle(deg: f64, positive: char, negative: char) -> String {
     format!("{}° {letter}", fixed(deg.abs(), 2))
 }
 
+/// The mark of a weather file of fewer than a year's records, for the header, the CSVs' and
+/// the maps' titles: " (a partial year: 144 of 8760 hours)"; empty for a year.
+pub(super) fn partial_year(hours: usize) -> String {
+    if hours < YEAR_HOURS {
+        format!(" (a partial year: {hours} of {YEAR_HOURS} hours)")
+    } else {
+        String::new()
+    }
+}
+
+/// The most characters of a site name the summary prints; a longer one is cut there and
+/// ends in "…" (an EPW's LOCATION city field is a few words; the whole name stays in
+/// results.json).
+pub(super) const SITE_NAME_CHARS: usize = 60;
+
 /// A site name as the summary prints it: trimmed, runs of spaces collapsed to one (EPW
-/// LOCATION fields are often padded: "Golden   Nr"), control characters escaped.
+/// LOCATION fields are often padded: "Golden   Nr"), control characters escaped, and cut
+/// to [`SITE_NAME_CHARS`] characters with an ellipsis.
 fn site_name(site: &str) -> String {
     let spaced = |c: char| c.is_whitespace() && !c.is_control();
     let words: Vec<&str> = site.split(spaced).filter(|w| !w.is_empty()).collect();
-    printable(&words.join(" ")).into_owned()
+    let name = printable(&words.join(" ")).into_owned();
+    if name.chars().count() <= SITE_NAME_CHARS {
+        return name;
+    }
+    let cut: String = name.chars().take(SITE_NAME_CHARS - 1).collect();
+    format!("{}…", cut.trim_end())
+}
+
+/// The width of the table's first column: its heading's 24 characters, or the longest grid
+/// name (as printed), so that the columns after it stay in line.
+fn name_width(r: &AnnualResults) -> usize {
+    let longest = r.grids.iter().map(|g| printable(&g.metrics.name).chars().count());
+    longest.max().unwrap_or(0).max(24)
 }
 
 /// The usual limit on ASE1000,250h (IES LM-83's metric), % of the sensors: LEED v4's EQ
@@ -70,8 +98,11 @@ fn grid_flags(t: &mut String, g: &GridResults, lm83_ase: bool) {
     }
 }
 
-fn level(l: Option<En17037Level>) -> &'static str {
+/// The EN 17037 cell: "not assessed" when the weather cannot give the standard's levels
+/// (`assessed` false: not a year, or no daylight; the reason is printed under the table).
+fn level(l: Option<En17037Level>, assessed: bool) -> &'static str {
     match l {
+        None if !assessed => "not assessed",
         None => "not met",
         Some(En17037Level::Minimum) => "minimum",
         Some(En17037Level::Medium) => "medium",
@@ -85,11 +116,7 @@ fn level(l: Option<En17037Level>) -> &'static str {
 pub fn summary(r: &AnnualResults, reasons: &[Vec<String>]) -> String {
     let w = &r.weather;
     let o = &r.options.metrics;
-    let partial = if w.hours < YEAR_HOURS {
-        format!(" (a partial year: {} of {YEAR_HOURS} hours)", w.hours)
-    } else {
-        String::new()
-    };
+    let partial = partial_year(w.hours);
     let site = match site_name(&w.site) {
         name if name.is_empty() => String::new(),
         name => format!("{name} "),
@@ -120,10 +147,13 @@ pub fn summary(r: &AnnualResults, reasons: &[Vec<String>]) -> String {
         fixed(o.ase_threshold_lx, 0),
         fixed(o.ase_hours, 0),
     );
+    let nw = name_width(r);
+    let not_assessed = illum::annual::en17037_not_assessed(w);
+    let lw = if not_assessed.is_some() { 12 } else { 9 };
     if !r.grids.is_empty() {
         let _ = writeln!(
             t,
-            "{:<24} {:>7} {:>9} {:>9} {:>8} {:>8} {:>8} {:>8} {:>8} {:>9}",
+            "{:<nw$} {:>7} {:>9} {:>9} {:>8} {:>8} {:>8} {:>8} {:>8} {:>lw$}",
             "grid",
             "sensors",
             format!("sDA{da}"),
@@ -144,7 +174,7 @@ pub fn summary(r: &AnnualResults, reasons: &[Vec<String>]) -> String {
             .map_or("—".to_string(), |a| format!("{} %", fixed(a, 1)));
         let _ = writeln!(
             t,
-            "{:<24} {:>7} {:>9} {:>9} {:>8} {:>8} {:>8} {:>8} {:>8} {:>9}",
+            "{:<nw$} {:>7} {:>9} {:>9} {:>8} {:>8} {:>8} {:>8} {:>8} {:>lw$}",
             printable(&m.name),
             m.sensors.len(),
             format!("{} %", fixed(m.sda_percent, 1)),
@@ -154,7 +184,7 @@ pub fn summary(r: &AnnualResults, reasons: &[Vec<String>]) -> String {
             fixed(u.from_100_to_300, 1),
             fixed(u.from_300_to_3000, 1),
             fixed(u.above_3000, 1),
-            level(g.en17037_level)
+            level(g.en17037_level, not_assessed.is_none())
         );
     }
     if !r.grids.is_empty() {
@@ -163,6 +193,9 @@ pub fn summary(r: &AnnualResults, reasons: &[Vec<String>]) -> String {
             "(sDA{da}/{sda_t} %: sensors with ≥ {da} {} for ≥ {sda_t} % of the occupied hours; ASE{ase},{ase_h}h: sensors with > {ase_h} h of direct sun > {ase} {}; UDI in % of occupied hours)",
             r.unit, r.unit
         );
+    }
+    if let (Some(why), false) = (&not_assessed, r.grids.is_empty()) {
+        let _ = writeln!(t, "EN 17037 not assessed: {why}");
     }
     let lm83_ase = o.ase_threshold_lx == 1000.0 && o.ase_hours == 250.0;
     for g in &r.grids {
@@ -350,6 +383,52 @@ mod tests {
             t.contains("annual daylight, Golden Nr \\x1b[2J (39.74° N"),
             "{t}"
         );
+    }
+
+    /// A grid name longer than the heading's 24 characters widens the first column: the
+    /// heading's and the row's later columns start at the same character.
+    #[test]
+    fn a_long_grid_name_keeps_the_columns_in_line() {
+        let mut r = result("Golden", 8760, 41.7, Vec::new());
+        r.grids[0].metrics.name = "ground floor open plan workplane east".into();
+        let t = summary(&r, &[]);
+        let head = t.lines().find(|l| l.starts_with("grid ")).expect("heading");
+        let row = t.lines().find(|l| l.starts_with("ground floor")).expect("row");
+        let col = |l: &str, w: &str| l.find(w).map(|b| l[..b].chars().count());
+        assert_eq!(
+            col(head, "sDA300").map(|c| c + "sDA300".len()),
+            col(row, "47.9 %").map(|c| c + "47.9 %".len()),
+            "{t}"
+        );
+        assert_eq!(head.chars().count(), row.chars().count(), "{t}");
+    }
+
+    /// A site name longer than 60 characters is cut there with an ellipsis.
+    #[test]
+    fn a_long_site_name_is_cut_with_an_ellipsis() {
+        let t = summary(&result(&"x".repeat(5000), 8760, 0.0, Vec::new()), &[]);
+        let first = t.lines().next().expect("header");
+        assert!(
+            first.contains(&format!("annual daylight, {}… (39.74° N", "x".repeat(59))),
+            "{first}"
+        );
+        assert!(first.chars().count() < 200, "{first}");
+    }
+
+    /// Six days of weather: EN 17037 (a year's daylight hours) is "not assessed", with the
+    /// reason under the table, not "not met".
+    #[test]
+    fn en17037_is_not_assessed_on_a_partial_year() {
+        let t = summary(&result("Golden", 144, 0.0, Vec::new()), &[]);
+        let row = t.lines().find(|l| l.starts_with("workplane")).expect("row");
+        assert!(row.ends_with("not assessed"), "{t}");
+        assert!(
+            t.contains("EN 17037 not assessed: the weather file covers 144 hours (6 days), not a year: the standard's daylight hours are half of a year's 8760 records"),
+            "{t}"
+        );
+        let t = summary(&result("Golden", 8760, 0.0, Vec::new()), &[]);
+        assert!(!t.contains("not assessed"), "{t}");
+        assert!(t.lines().any(|l| l.ends_with(" not met")), "{t}");
     }
 
     /// West longitudes and south latitudes print as positive sizes with their letter.

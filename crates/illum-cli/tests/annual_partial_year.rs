@@ -1,0 +1,88 @@
+//! `illum annual` on a weather file of six days (Golden's EPW cut to June 1–6, its DATA
+//! PERIODS line edited): the summary, the warnings, the CSV and the ASE map all say that the
+//! figures are over a partial year; EN 17037 (a year's daylight hours) is not assessed, and
+//! the ASE that 60 occupied hours cannot raise above 0 % is explained, its 250 h limit not
+//! drawn on a 0–60 h scale.
+
+mod common;
+use common::{illum, stderr, stdout};
+use std::path::PathBuf;
+
+fn repo(p: &str) -> PathBuf {
+    PathBuf::from(env!("CARGO_MANIFEST_DIR"))
+        .join("../..")
+        .join(p)
+}
+
+/// Golden's EPW, June 1–6 only (144 records), its DATA PERIODS line saying so.
+fn six_days() -> String {
+    let epw = std::fs::read_to_string(repo(
+        "examples/weather/USA_CO_Golden-NREL.724666_TMY3.epw",
+    ))
+    .unwrap();
+    let mut lines = epw.lines();
+    let mut out: Vec<String> = lines.by_ref().take(7).map(String::from).collect();
+    let periods = lines.next().unwrap();
+    assert!(periods.starts_with("DATA PERIODS"), "{periods}");
+    out.push("DATA PERIODS,1,1,Data,Saturday, 6/ 1, 6/ 6".into());
+    let june = |l: &&str| {
+        let f: Vec<&str> = l.split(',').take(3).collect();
+        f[1] == "6" && (1..=6).contains(&f[2].parse::<u32>().unwrap())
+    };
+    out.extend(lines.filter(june).map(String::from));
+    assert_eq!(out.len(), 8 + 144);
+    out.join("\n") + "\n"
+}
+
+#[test]
+fn a_partial_year_is_marked_in_the_summary_csv_and_maps() {
+    let dir = std::env::temp_dir().join(format!("illum-annual-partial-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&dir);
+    std::fs::create_dir_all(&dir).unwrap();
+    let epw = dir.join("june.epw");
+    std::fs::write(&epw, six_days()).unwrap();
+    let out = dir.join("out");
+    let o = illum(&[
+        "annual",
+        repo("examples/annual.toml").to_str().unwrap(),
+        "--weather",
+        epw.to_str().unwrap(),
+        "--out",
+        out.to_str().unwrap(),
+        "--quiet",
+    ]);
+    let (t, e) = (stdout(&o), stderr(&o));
+    assert!(o.status.success(), "{e}");
+    assert!(t.contains("(a partial year: 144 of 8760 hours)"), "{t}");
+    let row = t.lines().find(|l| l.starts_with("workplane")).unwrap();
+    assert!(row.ends_with(" not assessed"), "{t}");
+    assert!(
+        t.contains("EN 17037 not assessed: the weather file covers 144 hours (6 days), not a year"),
+        "{t}"
+    );
+    assert!(
+        e.contains("illum: warning: ASE1000,250h is 0 % whatever the room: a sensor counts with more than 250 occupied hours of direct sun above 1000 lx, and only "),
+        "{e}"
+    );
+    assert!(e.contains("illum: warning: EN 17037 not assessed: "), "{e}");
+    let csv = std::fs::read_to_string(out.join("workplane_annual.csv")).unwrap();
+    assert_eq!(
+        csv.lines().next().unwrap(),
+        "# workplane: figures per sensor over the occupied hours (a partial year: 144 of 8760 hours; not annual metrics)"
+    );
+    let partial = ">a partial year: 144 of 8760 hours, the figures over these hours only (not annual metrics)</text>";
+    let svg = std::fs::read_to_string(out.join("workplane_ase.svg")).unwrap();
+    assert!(svg.contains(partial), "caption");
+    assert!(
+        svg.contains(">colour scale fixed at 0–60 h (the occupied hours of the weather file, a partial year)</text>"),
+        "scale note"
+    );
+    assert!(
+        svg.contains(">the ASE limit, 250 h, is not below the 60 occupied hours: no sensor can exceed it (no line or tick drawn)</text>"),
+        "limit note"
+    );
+    assert!(!svg.contains(">250 h</text>"), "no 250 h tick on a 0–60 h scale");
+    let da = std::fs::read_to_string(out.join("workplane_da.svg")).unwrap();
+    assert!(da.contains(partial), "DA caption");
+    let _ = std::fs::remove_dir_all(&dir);
+}

@@ -57,13 +57,21 @@ fn read_wea(text: &str) -> Weather {
 fn inverted_irradiances_reproduce_the_file_illuminances() {
     let (exact, gaps, worst_gap) = inversion_counts(&read_wea(&as_wea(&bundled_epw())));
     println!(
-        "{exact} hours exact, {gaps} in a gap between ε bins (worst {worst_gap:.3e} relative)"
+        "{exact} hours exact, {gaps} in a gap between ε bins (worst {worst_gap:.6e} relative)"
     );
     assert!(exact > 4000, "{exact} exact, {gaps} gaps");
     // The gap hours' forward model misses the file's illuminances by up to 99.4 % relative
-    // (measured 9.943e-1; their illuminances are used as given, so this is how far the
-    // nearest sky shape's own illuminances are): bounded at 1, six thousandths above.
-    assert!(worst_gap < 1.0, "{worst_gap}");
+    // (their illuminances are used as given, so this is how far the nearest sky shape's own
+    // illuminances are). Measured on the bundled EPW (171100e): worst 0.9942816 over 219
+    // gap hours (4111 exact). A regression guard from that measurement, not a physical
+    // bound: the worst within ±0.1 % of it (0.99329–0.99528; `< 1.0` alone failed only at a
+    // result of 0 or of twice the file's value), the gap hours at most 5 % more.
+    let measured = 0.994_281_6;
+    assert!(
+        (worst_gap - measured).abs() <= 1e-3 * measured,
+        "{worst_gap} (measured {measured})"
+    );
+    assert!(gaps <= 230, "{gaps} gap hours (measured 219)");
 }
 
 /// The daylit records of `w` whose inversion is exact (asserted to 1e-9 relative), those in

@@ -51,3 +51,25 @@ fn tiny_distances_follow_the_inverse_square_law() {
         }
     }
 }
+
+/// A receiver 1e-154 m below a downlight: E = I/d² is about 1e311 lx, beyond an f64, so the
+/// calculation refuses with an error that names the receiver, the distance and the light
+/// (it blamed "the lights' emissions"); 1e-140 m still gives a finite value.
+#[test]
+fn an_overflowing_receiver_is_named_with_its_light() {
+    let scene = |d: f64| {
+        let text = format!(
+            "[[light]]\nname = \"downlight\"\ntype = \"luminaire\"\nfile = \"../../examples/downlight.ies\"\nposition = [0, 0, {d:e}]\n[[point]]\nname = \"p\"\nposition = [0, 0, 0]\n"
+        );
+        let dir = Path::new(env!("CARGO_MANIFEST_DIR"));
+        illum::scene::parse(&text, &dir.join("t.toml"), dir).unwrap()
+    };
+    let opts = illum::calc::Options::default();
+    let e = illum::calc::run(&scene(1e-154), &opts).unwrap_err().to_string();
+    assert_eq!(
+        e,
+        "point 'p': the value is not finite (the receiver at (0, 0, 0) m is 1e-154 m from light 'downlight': its illuminance there, intensity / distance², is beyond the largest number a double holds (1.8e308); move the receiver or the light)"
+    );
+    let r = illum::calc::run(&scene(1e-140), &opts).unwrap();
+    assert!(r.points[0].value.is_finite() && r.points[0].value > 1e280, "{:?}", r.points[0]);
+}

@@ -38,6 +38,7 @@ use crate::illuminance::{CalcGrid, Receiver, Receivers, Stats};
 use crate::progress::Cancelled;
 use crate::radiosity::RadiosityError;
 use crate::scene::Scene;
+use glam::DVec3;
 
 /// How to run a calculation beyond what the scene says.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
@@ -60,16 +61,20 @@ pub enum CalcError {
     Interreflection(RadiosityError),
     /// A grid value came out NaN or infinite (emissions too large to add up in an f64, or a
     /// bug).
-    #[error("grid '{grid}': a value is not finite (the lights' emissions are too large to add up; otherwise please report this)")]
+    #[error("grid '{grid}': a value is not finite ({cause})")]
     NotFinite {
         /// The grid's name.
         grid: String,
+        /// The receiver and why ([`not_finite_cause`]).
+        cause: String,
     },
     /// A point's value came out NaN or infinite (as [`CalcError::NotFinite`]).
-    #[error("point '{point}': the value is not finite (the lights' emissions are too large to add up; otherwise please report this)")]
+    #[error("point '{point}': the value is not finite ({cause})")]
     PointNotFinite {
         /// The point's name.
         point: String,
+        /// Why ([`not_finite_cause`]).
+        cause: String,
     },
     /// The thread pool of [`Options::threads`] could not be started.
     #[error("cannot start {threads} worker threads: {message}")]
@@ -172,9 +177,10 @@ pub fn run_prepared(
         let c = kinds::grid_components(prepared, g, kind, progress)?;
         count(&mut shadows, c.shadows);
         let values = c.total();
-        if values.iter().any(|v| !v.is_finite()) {
+        if let Some(k) = values.iter().position(|v| !v.is_finite()) {
             return Err(CalcError::NotFinite {
                 grid: g.name.clone(),
+                cause: not_finite_cause(scene, g.point(k % g.n1.max(1), k / g.n1.max(1))),
             });
         }
         // Points inside or on a solid are left out of the statistics (and reported).
@@ -321,6 +327,7 @@ fn points(
     if let Some(k) = values.iter().position(|v| !v.is_finite()) {
         return Err(CalcError::PointNotFinite {
             point: scene.points[k].name.clone(),
+            cause: not_finite_cause(scene, scene.points[k].receiver.position),
         });
     }
     let mut out: Vec<PointResult> = scene
@@ -338,12 +345,41 @@ fn points(
         })
         .collect();
     kinds::point_kinds(scene, prepared, &mut out, progress)?;
-    if let Some(p) = out.iter().find(|p| !p.value.is_finite()) {
+    if let Some(k) = out.iter().position(|p| !p.value.is_finite()) {
         return Err(CalcError::PointNotFinite {
-            point: p.name.clone(),
+            point: out[k].name.clone(),
+            cause: not_finite_cause(scene, scene.points[k].receiver.position),
         });
     }
     Ok(out)
+}
+
+/// Below this distance from a light's position, 10⁻¹⁰⁰ m, a value that is not finite is put
+/// down to the inverse-square law: E = I/d² passes f64's largest number, 1.8e308, once
+/// d < √(I / 1.8e308) — about 2e-153 m for 1000 cd; 1e-100 m covers intensities up to 1e108 cd.
+const OVERFLOW_DISTANCE_M: f64 = 1e-100;
+
+/// Why the value at the receiver `p` (m) is not finite, for [`CalcError::NotFinite`]: the
+/// light whose position is nearest, when it is within [`OVERFLOW_DISTANCE_M`] ("the receiver
+/// at (0, 0, 0) m is 1e-154 m from light 'downlight': …"), or the lights' emissions.
+pub fn not_finite_cause(scene: &Scene, p: DVec3) -> String {
+    let fmt = crate::units::format_number;
+    let at = format!("({}, {}, {}) m", fmt(p.x), fmt(p.y), fmt(p.z));
+    let nearest = scene
+        .lights
+        .iter()
+        .filter_map(|l| Some((l, l.light.position()?.distance(p))))
+        .min_by(|a, b| a.1.total_cmp(&b.1));
+    match nearest {
+        Some((l, d)) if d < OVERFLOW_DISTANCE_M => format!(
+            "the receiver at {at} is {} m from light '{}': its illuminance there, intensity / distance², is beyond the largest number a double holds (1.8e308); move the receiver or the light",
+            fmt(d),
+            l.name
+        ),
+        _ => format!(
+            "at the receiver {at}: the lights' emissions are too large to add up; otherwise please report this"
+        ),
+    }
 }
 
 /// The undistributed share of the emitted flux.

@@ -18,7 +18,10 @@ class InputError(ValueError):
     line : int or None
         1-based line, ``None`` when the file as a whole is at fault.
     field : str or None
-        The key, field or table concerned, when known.
+        The key, field or table concerned, when known (for a whole-table fault, such as an
+        unknown table, the table as the file writes it: ``"[[boxes]]"``).
+    table : str or None
+        For a scene error, the table the fault is in (``"[[boxes]]"``); ``None`` otherwise.
     message : str
         What is wrong and what is expected (without the location).
     """
@@ -38,8 +41,9 @@ class InputError(ValueError):
         self.message = message if message is not None else text
         self.table: Optional[str] = None
 
-    def __reduce__(self):  # keeps the attributes through pickling (multiprocessing)
-        return (type(self), (str(self), self.path, self.line, self.field, self.message))
+    def __reduce__(self):  # keeps the attributes through pickling (multiprocessing, Dask)
+        args = (str(self), self.path, self.line, self.field, self.message)
+        return (type(self), args, {"table": self.table})
 
 
 class IllumWarning(UserWarning):

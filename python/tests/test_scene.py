@@ -139,6 +139,28 @@ def test_scene_file_errors_carry_the_path(tmp_path):
     assert e.value.path == str(bad) and e.value.line == 4 and e.value.field == "flux_lm"
 
 
+def test_unknown_table_error_names_the_table_and_survives_pickling(tmp_path):
+    """An unknown table is a whole-table fault: ``.field`` and ``.table`` are its name as
+    written (the Rust error's key part is empty), and both survive pickling (a Dask
+    worker's error reaches the client pickled; ``.table`` was lost)."""
+    import pickle
+
+    bad = tmp_path / "bad.toml"
+    bad.write_text('[[boxes]]\nname = "a"\n')
+    with pytest.raises(illum.InputError) as e:
+        illum.Scene.load(bad)
+    assert e.value.field == "[[boxes]]" and e.value.table == "[[boxes]]"
+    assert e.value.line == 1 and "did you mean [[box]]?" in e.value.message
+    back = pickle.loads(pickle.dumps(e.value))
+    assert (back.path, back.line, back.field, back.table, back.message) == (
+        e.value.path,
+        e.value.line,
+        e.value.field,
+        e.value.table,
+        e.value.message,
+    )
+
+
 def test_bad_arguments_raise_type_and_value_errors(office):
     with pytest.raises(TypeError, match="text"):
         illum.Scene.from_toml(b"x = 1")

@@ -16,10 +16,8 @@ fn repo(p: &str) -> PathBuf {
 
 /// Golden's EPW, June 1–6 only (144 records), its DATA PERIODS line saying so.
 fn six_days() -> String {
-    let epw = std::fs::read_to_string(repo(
-        "examples/weather/USA_CO_Golden-NREL.724666_TMY3.epw",
-    ))
-    .unwrap();
+    let epw = std::fs::read_to_string(repo("examples/weather/USA_CO_Golden-NREL.724666_TMY3.epw"))
+        .unwrap();
     let mut lines = epw.lines();
     let mut out: Vec<String> = lines.by_ref().take(7).map(String::from).collect();
     let periods = lines.next().unwrap();
@@ -81,7 +79,10 @@ fn a_partial_year_is_marked_in_the_summary_csv_and_maps() {
         svg.contains(">the ASE limit, 250 h, is not below the 60 occupied hours: no sensor can exceed it (no line or tick drawn)</text>"),
         "limit note"
     );
-    assert!(!svg.contains(">250 h</text>"), "no 250 h tick on a 0–60 h scale");
+    assert!(
+        !svg.contains(">250 h</text>"),
+        "no 250 h tick on a 0–60 h scale"
+    );
     let da = std::fs::read_to_string(out.join("workplane_da.svg")).unwrap();
     assert!(da.contains(partial), "DA caption");
     let _ = std::fs::remove_dir_all(&dir);

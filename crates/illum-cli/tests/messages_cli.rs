@@ -151,7 +151,10 @@ fn an_empty_output_path_is_a_usage_error() {
     );
     // `--out ''`, `render -o ''` and `--false-colour ''` name their option too.
     for (args, want) in [
-        (&["calc", &scene, "--out", ""][..], "for --out: give a directory"),
+        (
+            &["calc", &scene, "--out", ""][..],
+            "for --out: give a directory",
+        ),
         (
             &["annual", &scene, "--weather", "w.epw", "--out", ""][..],
             "for --out: give a directory",

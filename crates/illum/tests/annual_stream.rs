@@ -75,7 +75,13 @@ fn a_partial_year_is_warned_in_the_results() {
     let ase = "ASE1000,250h is 0 % whatever the room: a sensor counts with more than 250 occupied hours of direct sun above 1000 lx, and only ";
     let got: Vec<&String> = r.warnings.iter().filter(|x| x.starts_with(ase)).collect();
     assert_eq!(got.len(), 1, "{:?}", r.warnings);
-    assert!(got[0].ends_with(" of the weather file's 60 occupied hours have direct normal light above 1000 lx"), "{}", got[0]);
+    assert!(
+        got[0].ends_with(
+            " of the weather file's 60 occupied hours have direct normal light above 1000 lx"
+        ),
+        "{}",
+        got[0]
+    );
     assert_eq!(annual::partial_year_warning(8760), None);
     assert!(annual::partial_year_warning(8759).is_some());
     let one_day = annual::partial_year_warning(24).unwrap();
@@ -102,7 +108,8 @@ fn ase_out_of_reach_is_counted_from_the_direct_normal_light() {
     let mut hours = vec![hour(true, 1000.5); 250];
     hours.extend(vec![hour(true, 1000.0); 30]);
     hours.extend(vec![hour(false, 5000.0); 30]);
-    let w = annual::ase_unreachable(&hours, &o, "lx").expect("250 sunny occupied hours: out of reach");
+    let w =
+        annual::ase_unreachable(&hours, &o, "lx").expect("250 sunny occupied hours: out of reach");
     assert!(w.ends_with("only 250 of the weather file's 280 occupied hours have direct normal light above 1000 lx"), "{w}");
     hours.push(hour(true, 1001.0));
     assert_eq!(annual::ase_unreachable(&hours, &o, "lx"), None);
@@ -123,9 +130,15 @@ fn en17037_needs_a_year_with_daylight() {
     };
     assert_eq!(annual::en17037_not_assessed(&w(8760, 1)), None);
     let day = annual::en17037_not_assessed(&w(24, 0)).unwrap();
-    assert!(day.starts_with("the weather file covers 24 hours (1 day), not a year"), "{day}");
+    assert!(
+        day.starts_with("the weather file covers 24 hours (1 day), not a year"),
+        "{day}"
+    );
     let dark = annual::en17037_not_assessed(&w(8760, 0)).unwrap();
-    assert_eq!(dark, "none of the weather file's 8760 records has daylight (the sun up and light in the file)");
+    assert_eq!(
+        dark,
+        "none of the weather file's 8760 records has daylight (the sun up and light in the file)"
+    );
 }
 
 #[test]

@@ -65,11 +65,17 @@ fn an_overflowing_receiver_is_named_with_its_light() {
         illum::scene::parse(&text, &dir.join("t.toml"), dir).unwrap()
     };
     let opts = illum::calc::Options::default();
-    let e = illum::calc::run(&scene(1e-154), &opts).unwrap_err().to_string();
+    let e = illum::calc::run(&scene(1e-154), &opts)
+        .unwrap_err()
+        .to_string();
     assert_eq!(
         e,
         "point 'p': the value is not finite (the receiver at (0, 0, 0) m is 1e-154 m from light 'downlight': its illuminance there, intensity / distance², is beyond the largest number a double holds (1.8e308); move the receiver or the light)"
     );
     let r = illum::calc::run(&scene(1e-140), &opts).unwrap();
-    assert!(r.points[0].value.is_finite() && r.points[0].value > 1e280, "{:?}", r.points[0]);
+    assert!(
+        r.points[0].value.is_finite() && r.points[0].value > 1e280,
+        "{:?}",
+        r.points[0]
+    );
 }

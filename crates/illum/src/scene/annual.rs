@@ -103,7 +103,10 @@ fn in_range(
         return Err(tb.err_at(
             tb.line_of_key(key),
             key,
-            format!("must be in [{lo}, {hi}{close}, found {}", crate::units::format_number(v)),
+            format!(
+                "must be in [{lo}, {hi}{close}, found {}",
+                crate::units::format_number(v)
+            ),
         ));
     }
     Ok(Some(v))
@@ -163,7 +166,10 @@ pub(super) fn parse_annual(
                 return Err(tb.err_at(
                     tb.line_of_key(key),
                     key,
-                    format!("must be above 0 and at most {hi}, found {}", crate::units::format_number(v)),
+                    format!(
+                        "must be above 0 and at most {hi}, found {}",
+                        crate::units::format_number(v)
+                    ),
                 ));
             }
             *slot = v;

@@ -109,8 +109,10 @@ fn spacing(tb: &Table, count: [usize; 2]) -> Result<[f64; 2], SceneError> {
     for (k, e) in a.iter().enumerate() {
         let s = tb.number_of(e.get_ref(), line, "spacing")?;
         if s < 0.0 || (s == 0.0 && count[k] > 1) {
-            let m =
-                format!("must be greater than 0 along an edge with several luminaires, found {}", crate::units::format_number(s));
+            let m = format!(
+                "must be greater than 0 along an edge with several luminaires, found {}",
+                crate::units::format_number(s)
+            );
             return Err(tb.err_at(line, "spacing", m));
         }
         out[k] = s;

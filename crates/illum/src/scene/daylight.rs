@@ -55,7 +55,10 @@ pub(super) fn ground_reflectance(tb: &Table) -> Result<f64, SceneError> {
         .f64_opt("ground_reflectance")?
         .unwrap_or(DEFAULT_GROUND_REFLECTANCE);
     if !(0.0..1.0).contains(&rho) {
-        let m = format!("must be at least 0 and below 1, found {}", crate::units::format_number(rho));
+        let m = format!(
+            "must be at least 0 and below 1, found {}",
+            crate::units::format_number(rho)
+        );
         return Err(tb.err_at(
             tb.line_of_key("ground_reflectance"),
             "ground_reflectance",
@@ -103,7 +106,10 @@ pub(super) fn sun_position(tb: &Table) -> Result<Option<SunPosition>, SceneError
             Some(v) if !(lo..=hi).contains(&v) => Err(tb.err_at(
                 tb.line_of_key(key),
                 key,
-                format!("must be {lo} to {hi}, found {}", crate::units::format_number(v)),
+                format!(
+                    "must be {lo} to {hi}, found {}",
+                    crate::units::format_number(v)
+                ),
             )),
             v => Ok(v),
         }
@@ -167,7 +173,10 @@ fn solar_constant(tb: &Table) -> Result<f64, SceneError> {
         Some(s) if !(s > 0.0 && s < 10_000.0) => Err(tb.err_at(
             tb.line_of_key("solar_constant_w_m2"),
             "solar_constant_w_m2",
-            format!("must be between 0 and 10000 W/m², found {}", crate::units::format_number(s)),
+            format!(
+                "must be between 0 and 10000 W/m², found {}",
+                crate::units::format_number(s)
+            ),
         )),
         Some(s) => Ok(s),
         None => Ok(sun::SOLAR_CONSTANT_W_M2),
@@ -215,7 +224,10 @@ pub(super) fn sun_disk(
             return Err(tb.err_at(
                 tb.line_of_key("half_angle_deg"),
                 "half_angle_deg",
-                format!("must be 0 to 5 degrees, found {}", crate::units::format_number(h)),
+                format!(
+                    "must be 0 to 5 degrees, found {}",
+                    crate::units::format_number(h)
+                ),
             ))
         }
         Some(h) => h,

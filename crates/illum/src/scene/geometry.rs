@@ -119,7 +119,10 @@ fn reflectance(tb: &Table) -> Result<Option<[f64; 2]>, SceneError> {
             return Err(tb.err_at(
                 line,
                 "reflectance",
-                format!("must be at least 0 and below 1, found {}", crate::units::format_number(r)),
+                format!(
+                    "must be at least 0 and below 1, found {}",
+                    crate::units::format_number(r)
+                ),
             ));
         }
     }

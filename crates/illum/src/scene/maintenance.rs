@@ -53,7 +53,10 @@ fn factor(tb: &Table, key: &str) -> Result<Option<f64>, SceneError> {
         Some(f) if !(f > 0.0 && f <= 1.0) => Err(tb.err_at(
             tb.line_of_key(key),
             key,
-            format!("must be greater than 0 and at most 1 (a maintenance factor), found {}", crate::units::format_number(f)),
+            format!(
+                "must be greater than 0 and at most 1 (a maintenance factor), found {}",
+                crate::units::format_number(f)
+            ),
         )),
         other => Ok(other),
     }

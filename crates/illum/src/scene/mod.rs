@@ -966,7 +966,10 @@ fn parse_calc(tb: &Table) -> Result<CalcOptions, SceneError> {
             return Err(tb.err_at(
                 tb.line_of_key("tolerance"),
                 "tolerance",
-                format!("must be between 0 and 1 (a relative error), found {}", crate::units::format_number(t)),
+                format!(
+                    "must be between 0 and 1 (a relative error), found {}",
+                    crate::units::format_number(t)
+                ),
             ));
         }
         c.shadow.tolerance = t;

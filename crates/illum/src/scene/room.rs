@@ -450,7 +450,10 @@ fn reflectances(tb: &Table, name: &str) -> Result<[f64; 3], SceneError> {
     for (slot, key) in out.iter_mut().zip(["floor", "walls", "ceiling"]) {
         let r = rtb.f64_req(key)?;
         if !(0.0..1.0).contains(&r) {
-            let m = format!("must be at least 0 and below 1, found {}", crate::units::format_number(r));
+            let m = format!(
+                "must be at least 0 and below 1, found {}",
+                crate::units::format_number(r)
+            );
             return Err(rtb.err_at(rtb.line_of_key(key), key, m));
         }
         *slot = r;
@@ -548,7 +551,10 @@ fn non_negative(otb: &Table, key: &str, default: Option<f64>) -> Result<f64, Sce
         return Err(otb.err_at(
             otb.line_of_key(key),
             key,
-            format!("must be at least 0, found {}", crate::units::format_number(v)),
+            format!(
+                "must be at least 0, found {}",
+                crate::units::format_number(v)
+            ),
         ));
     }
     Ok(v)
@@ -612,7 +618,10 @@ fn opening_glazing(otb: &Table) -> Result<Option<Glazing>, SceneError> {
     };
     let frame = frame.unwrap_or(0.0);
     if !(0.0..1.0).contains(&frame) {
-        let m = format!("must be at least 0 and below 1, found {}", crate::units::format_number(frame));
+        let m = format!(
+            "must be at least 0 and below 1, found {}",
+            crate::units::format_number(frame)
+        );
         return Err(otb.err_at(otb.line_of_key("frame_fraction"), "frame_fraction", m));
     }
     Glazing::new(tau * (1.0 - frame))

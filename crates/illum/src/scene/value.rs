@@ -339,7 +339,10 @@ impl<'a, 'i> Table<'a, 'i> {
             return Err(self.err_at(
                 self.line_of_key(key),
                 key,
-                format!("must be greater than 0, found {}", crate::units::format_number(v)),
+                format!(
+                    "must be greater than 0, found {}",
+                    crate::units::format_number(v)
+                ),
             ));
         }
         if v < 1e-9 {
@@ -480,7 +483,10 @@ impl<'a, 'i> Table<'a, 'i> {
                 return Err(self.err_at(
                     line,
                     key,
-                    format!("must be whole numbers ≥ 1, found {}", crate::units::format_number(x)),
+                    format!(
+                        "must be whole numbers ≥ 1, found {}",
+                        crate::units::format_number(x)
+                    ),
                 ));
             }
             out[i] = x as usize;

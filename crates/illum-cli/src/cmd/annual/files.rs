@@ -303,7 +303,15 @@ pub fn write_out(
         let sensors = &p.sensors()[group.sensors.clone()];
         files.push((
             format!("{base}_annual.csv"),
-            csv(name, unit, sensors, &metrics, &excluded, results.weather.hours).into_bytes(),
+            csv(
+                name,
+                unit,
+                sensors,
+                &metrics,
+                &excluded,
+                results.weather.hours,
+            )
+            .into_bytes(),
         ));
         if let Some(g) = &group.grid {
             for (suffix, what, u, value) in MAPS {

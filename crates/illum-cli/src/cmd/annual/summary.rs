@@ -52,7 +52,10 @@ fn site_name(site: &str) -> String {
 /// The width of the table's first column: its heading's 24 characters, or the longest grid
 /// name (as printed), so that the columns after it stay in line.
 fn name_width(r: &AnnualResults) -> usize {
-    let longest = r.grids.iter().map(|g| printable(&g.metrics.name).chars().count());
+    let longest = r
+        .grids
+        .iter()
+        .map(|g| printable(&g.metrics.name).chars().count());
     longest.max().unwrap_or(0).max(24)
 }
 
@@ -393,7 +396,10 @@ mod tests {
         r.grids[0].metrics.name = "ground floor open plan workplane east".into();
         let t = summary(&r, &[]);
         let head = t.lines().find(|l| l.starts_with("grid ")).expect("heading");
-        let row = t.lines().find(|l| l.starts_with("ground floor")).expect("row");
+        let row = t
+            .lines()
+            .find(|l| l.starts_with("ground floor"))
+            .expect("row");
         let col = |l: &str, w: &str| l.find(w).map(|b| l[..b].chars().count());
         assert_eq!(
             col(head, "sDA300").map(|c| c + "sDA300".len()),

@@ -486,7 +486,10 @@ fn emission(tb: &Table, ty: &LightType) -> Result<Option<Given>, SceneError> {
             }
             let value = tb.f64_req(key)?;
             if value < 0.0 {
-                let m = format!("must not be negative, found {}", crate::units::format_number(value));
+                let m = format!(
+                    "must not be negative, found {}",
+                    crate::units::format_number(value)
+                );
                 return Err(tb.err_at(line, key, m));
             }
             found.push(Given {

@@ -151,7 +151,10 @@ fn superellipse(tb: &Table, prefix_deg: bool) -> Result<Superellipse, SceneError
                 return Err(tb.err_at(
                     tb.line_of_key(k),
                     k,
-                    format!("must be between 0° and 89°, found {}", crate::units::format_number(v)),
+                    format!(
+                        "must be between 0° and 89°, found {}",
+                        crate::units::format_number(v)
+                    ),
                 ));
             }
         }

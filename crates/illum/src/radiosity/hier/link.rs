@@ -66,22 +66,45 @@ fn estimate1(r: &Node, s: &Node) -> f64 {
     cr * cs / (PI * l2)
 }
 
-/// The nodes two levels below `n` (fewer where the tree ends).
-pub(super) fn below2<'a>(tree: &'a Tree, n: &'a Node) -> Vec<&'a Node> {
-    let mut out = vec![n];
-    for _ in 0..2 {
-        out = out
-            .into_iter()
-            .flat_map(|m| {
-                if m.is_leaf() {
-                    vec![m]
-                } else {
-                    m.kids.iter().map(|&k| &tree.nodes[k as usize]).collect()
-                }
-            })
-            .collect();
+/// The nodes two levels below `n` (fewer where the tree ends), at most four, in the order
+/// of the kids' kids: on the stack, as the gather and the links ask for them once per node
+/// pair.
+pub(super) fn below2<'a>(tree: &'a Tree, n: &'a Node) -> Below2<'a> {
+    let mut out = Below2 {
+        nodes: [n; 4],
+        len: 0,
+    };
+    let kids = |m: &'a Node| -> ([&'a Node; 2], usize) {
+        if m.is_leaf() {
+            ([m, m], 1)
+        } else {
+            let [a, b] = m.kids.map(|k| &tree.nodes[k as usize]);
+            ([a, b], 2)
+        }
+    };
+    let (first, k1) = kids(n);
+    for &m in &first[..k1] {
+        let (second, k2) = kids(m);
+        for &q in &second[..k2] {
+            out.nodes[out.len] = q;
+            out.len += 1;
+        }
     }
     out
+}
+
+/// Up to four nodes ([`below2`]).
+pub(super) struct Below2<'a> {
+    nodes: [&'a Node; 4],
+    len: usize,
+}
+
+impl<'a> std::ops::Deref for Below2<'a> {
+    type Target = [&'a Node];
+
+    fn deref(&self) -> &[&'a Node] {
+        &self.nodes[..self.len]
+    }
 }
 
 /// [`estimate1`] summed over the nodes two levels below both (area-weighted over the
@@ -90,8 +113,8 @@ pub(super) fn below2<'a>(tree: &'a Tree, n: &'a Node) -> Vec<&'a Node> {
 pub(super) fn estimate(tree: &Tree, r: &Node, s: &Node) -> f64 {
     let (rs, ss) = (below2(tree, r), below2(tree, s));
     let mut f = 0.0;
-    for a in &rs {
-        for b in &ss {
+    for a in rs.iter() {
+        for b in ss.iter() {
             f += a.area / r.area * estimate1(a, b);
         }
     }

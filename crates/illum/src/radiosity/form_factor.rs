@@ -135,8 +135,6 @@ enum FaceView {
     Visible,
     Hidden,
     Partial,
-    /// Not tested whole: shadow rays for each patch ([`FaceVisibility::of_above`]).
-    Rays,
 }
 
 /// Visibility of patches from one receiver point, face by face: each face is first tested
@@ -176,44 +174,6 @@ impl<'a> FaceVisibility<'a> {
             FaceView::Visible => 1.0,
             FaceView::Hidden => 0.0,
             _ => visibility(self.occ, p, self.x, self.n),
-        }
-    }
-
-    /// [`of_in`](FaceVisibility::of_in) (or [`of`](FaceVisibility::of) without a tile), except
-    /// that a face wholly above the receiver's horizon is not tested whole: its patches take
-    /// their shadow rays (culled by the tile). For the hierarchical gather, which reaches few
-    /// patches of a large face (a ceiling seen past a floor's partitions is almost always
-    /// partly hidden, and its exact test costs a projection of every partition); the rays
-    /// give the whole test's answer for a face it finds visible or hidden (every ray then
-    /// arrives, or none), bar rays that graze an occluder's edge.
-    pub(super) fn of_above(
-        &mut self,
-        tile: Option<&mut super::tile::Tile>,
-        i: usize,
-        p: &Patch,
-    ) -> f64 {
-        let id = self.set.id(p);
-        if self.state[id] == FaceView::Unknown {
-            let (x, n) = (self.x, self.n);
-            let above = self.set.faces[id]
-                .0
-                .vertices()
-                .iter()
-                .all(|v| n.dot(*v - x) > 0.0);
-            if above {
-                self.state[id] = FaceView::Rays;
-            }
-        }
-        match tile {
-            Some(t) if self.state[id] == FaceView::Rays => {
-                if t.clear(self.occ, i, p) {
-                    1.0
-                } else {
-                    visibility(self.occ, p, self.x, self.n)
-                }
-            }
-            Some(t) => self.of_in(t, i, p),
-            None => self.of(p),
         }
     }
 

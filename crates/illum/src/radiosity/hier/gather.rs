@@ -2,9 +2,7 @@
 //! receiver for its size (radius below [`GATHER_SEPARATION`] × distance) gives its area-mean
 //! exitance × the estimated factor (cos θ_x Σ A cos θ / π d²) × the fraction of shadow rays
 //! to up to four of its patches that arrive; a patch reached gives the full solver's exact
-//! term (Lambert's formula, visibility by whole faces, tiles or shadow rays), except that a
-//! face wholly above the receiver's horizon is not tested whole (its patches take shadow
-//! rays: `FaceVisibility::of_above`).
+//! term (Lambert's formula, visibility by whole faces, tiles or shadow rays).
 
 use super::pull;
 use super::tree::{Node, Tree};
@@ -61,7 +59,10 @@ impl Gatherer {
                 if mi <= 0.0 || f <= 0.0 {
                     continue;
                 }
-                let v = vis.of_above(tile.as_deref_mut(), i, p);
+                let v = match tile.as_deref_mut() {
+                    Some(t) => vis.of_in(t, i, p),
+                    None => vis.of(p),
+                };
                 e += mi * f * v;
                 continue;
             }

@@ -143,7 +143,8 @@ impl CellSpan {
 
     /// The intensities at `gamma_deg[l]`, `c_deg[l]` into `out[l]`, cd, for every lane l;
     /// lanes whose angles lie inside the span ([`Self::holds`]) get
-    /// [`CellTable::intensity`]'s value bit for bit, the others an unspecified value.
+    /// [`CellTable::intensity`]'s value bit for bit, the others an unspecified value. `N`
+    /// is a multiple of 4 (checked when compiled).
     #[inline(always)]
     pub fn intensities<const N: usize>(
         &self,
@@ -167,7 +168,10 @@ impl CellSpan {
         }
     }
 
-    /// [`Self::intensities`] for `KG` γ cells and `KC` C cells (both as in the span).
+    /// [`Self::intensities`] for `KG` γ cells and `KC` C cells (both as in the span): four
+    /// lanes at a time, each step of the cell search and interpolation done for the four
+    /// side by side (so that it compiles to packed instructions); per lane the arithmetic of
+    /// [`CellTable::intensity`], in its order.
     #[inline(always)]
     fn fill<const KG: usize, const KC: usize, const N: usize>(
         &self,
@@ -175,45 +179,64 @@ impl CellSpan {
         gamma_deg: &[f64; N],
         out: &mut [f64; N],
     ) {
+        const W: usize = 4;
+        const {
+            assert!(
+                N % W == 0,
+                "CellSpan::intensities: N must be a multiple of 4"
+            )
+        };
         let lerp = |a: f64, b: f64, t: f64| a * (1.0 - t) + b * t;
         let pick = |ge: bool, new: f64, old: f64| if ge { new } else { old };
-        for l in 0..N {
-            let g = gamma_deg[l];
+        let lanes = c_deg.chunks_exact(W).zip(gamma_deg.chunks_exact(W));
+        for ((cc, gc), oc) in lanes.zip(out.chunks_exact_mut(W)) {
             // The γ cell: the last whose lower node is ≤ γ; its node, width and the corner
             // values of every C node of the span.
-            let (mut x, mut iw) = (self.gx[0], self.giw[0]);
-            let mut a = [0.0; SPAN_C + 1];
-            let mut b = [0.0; SPAN_C + 1];
+            let mut x = [self.gx[0]; W];
+            let mut iw = [self.giw[0]; W];
+            let mut a = [[0.0; W]; SPAN_C + 1];
+            let mut b = [[0.0; W]; SPAN_C + 1];
             for p in 0..=KC {
-                (a[p], b[p]) = (self.v[p][0], self.v[p][1]);
+                (a[p], b[p]) = ([self.v[p][0]; W], [self.v[p][1]; W]);
             }
             for k in 1..KG {
-                let ge = g >= self.gx[k];
-                (x, iw) = (pick(ge, self.gx[k], x), pick(ge, self.giw[k], iw));
-                for p in 0..=KC {
-                    a[p] = pick(ge, self.v[p][k], a[p]);
-                    b[p] = pick(ge, self.v[p][k + 1], b[p]);
+                for q in 0..W {
+                    let ge = gc[q] >= self.gx[k];
+                    (x[q], iw[q]) = (pick(ge, self.gx[k], x[q]), pick(ge, self.giw[k], iw[q]));
+                    for p in 0..=KC {
+                        a[p][q] = pick(ge, self.v[p][k], a[p][q]);
+                        b[p][q] = pick(ge, self.v[p][k + 1], b[p][q]);
+                    }
                 }
             }
-            let tv = ((g - x) * iw).clamp(0.0, 1.0);
-            let mut plane = [0.0; SPAN_C + 1];
-            for p in 0..=KC {
-                plane[p] = lerp(a[p], b[p], tv);
+            let mut plane = [[0.0; W]; SPAN_C + 1];
+            for q in 0..W {
+                let tv = ((gc[q] - x[q]) * iw[q]).clamp(0.0, 1.0);
+                for p in 0..=KC {
+                    plane[p][q] = lerp(a[p][q], b[p][q], tv);
+                }
             }
             if KC == 0 {
-                out[l] = plane[0];
+                oc.copy_from_slice(&plane[0]);
                 continue;
             }
-            let c = c_deg[l];
-            let (mut x, mut iw) = (self.cx[0], self.ciw[0]);
+            let mut x = [self.cx[0]; W];
+            let mut iw = [self.ciw[0]; W];
             let (mut lo, mut hi) = (plane[0], plane[1]);
             for k in 1..KC {
-                let ge = c >= self.cx[k];
-                (x, iw) = (pick(ge, self.cx[k], x), pick(ge, self.ciw[k], iw));
-                (lo, hi) = (pick(ge, plane[k], lo), pick(ge, plane[k + 1], hi));
+                for q in 0..W {
+                    let ge = cc[q] >= self.cx[k];
+                    (x[q], iw[q]) = (pick(ge, self.cx[k], x[q]), pick(ge, self.ciw[k], iw[q]));
+                    (lo[q], hi[q]) = (
+                        pick(ge, plane[k][q], lo[q]),
+                        pick(ge, plane[k + 1][q], hi[q]),
+                    );
+                }
             }
-            let th = ((c - x) * iw).clamp(0.0, 1.0);
-            out[l] = lerp(lo, hi, th);
+            for q in 0..W {
+                let th = ((cc[q] - x[q]) * iw[q]).clamp(0.0, 1.0);
+                oc[q] = lerp(lo[q], hi[q], th);
+            }
         }
     }
 }

@@ -42,6 +42,9 @@ pub struct LuminaireLight {
     type_c: bool,
     /// Rotationally symmetric (C is not needed).
     rotational: bool,
+    /// The frame is the world's axes (aimed straight down, C0 along +x, as most scenes
+    /// place luminaires): local coordinates are the world ones, without the rotation.
+    upright: bool,
 }
 
 impl LuminaireLight {
@@ -116,6 +119,7 @@ impl LuminaireLight {
             dark: support.is_none() || multiplier * tilt == 0.0,
             type_c: g.photometric_type() == PhotometricType::C,
             rotational: g.symmetry() == Symmetry::Rotational,
+            upright: frame.x == DVec3::X && frame.y == DVec3::Y && frame.z == DVec3::Z,
             luminaire,
         }
     }
@@ -222,8 +226,22 @@ impl LuminaireLight {
     /// factor is 1 and the bits are those without the guard.
     #[inline(always)]
     fn far_geometry(&self, r: DVec3, n: DVec3) -> (f64, f64, f64) {
+        let l = if self.upright {
+            r
+        } else {
+            self.frame.to_local(r)
+        };
+        self.far_geometry_local(r, l, n)
+    }
+
+    /// [`Self::far_geometry`] of `r` (m) given its local coordinates `l` (m): `r` itself
+    /// for an upright frame (the rotation by the world's axes gives `r`'s values, up to the
+    /// sign of a zero coordinate: only a receiver exactly on the aim axis with a −0
+    /// coordinate could see C = 0° and 180° swapped at γ = 0), else the frame's
+    /// `to_local(r)`.
+    #[inline(always)]
+    fn far_geometry_local(&self, r: DVec3, l: DVec3, n: DVec3) -> (f64, f64, f64) {
         let d = r.length_squared().sqrt();
-        let l = self.frame.to_local(r);
         let rho = (l.x * l.x + l.y * l.y).sqrt();
         let (ag, ac) = (Atan2::reduce(rho, -l.z), Atan2::reduce(l.y, l.x));
         let (ag, ac) = (scaled_if_tiny(ag), scaled_if_tiny(ac));
@@ -271,6 +289,7 @@ fn scaled_if_tiny(mut a: Atan2) -> Atan2 {
 
 /// Receivers per block of the row kernel: the unit of culling and of the vector loops.
 const BLOCK: usize = 32;
+const _: () = assert!(BLOCK.is_power_of_two(), "`extremes` halves the block");
 
 /// Largest angular radius of a block's bounding sphere seen from the luminaire for which the
 /// cone test is tried, as its sine (≈ 0.1 rad).
@@ -320,25 +339,41 @@ struct RowKernel {
     cells: CellTable,
 }
 
-/// The smallest and largest of `v` (NaN entries are passed over; a NaN first entry stays).
-/// Four running extremes side by side over the whole fixed-size block (it unrolls and
-/// vectorises), then combined: the same values as one pass.
+/// The smallest and largest of `v`, or NaN for both when an entry is NaN or infinite:
+/// [`extremes`] of all entries.
 #[inline(always)]
 fn span(v: &[f64; BLOCK]) -> (f64, f64) {
-    let (mut lo, mut hi) = ([v[0]; 4], [v[0]; 4]);
-    for j in 0..BLOCK / 4 {
-        for k in 0..4 {
-            let a = v[4 * j + k];
-            lo[k] = if a < lo[k] { a } else { lo[k] };
-            hi[k] = if a > hi[k] { a } else { hi[k] };
+    let mut bad = [0.0; BLOCK];
+    for i in 0..BLOCK {
+        bad[i] = v[i] * 0.0;
+    }
+    extremes(*v, *v, bad)
+}
+
+/// The smallest of `lo`, the largest of `hi`, or NaN for both when an entry of `bad` is
+/// not zero (the callers put `v × 0` there: NaN for a NaN or infinite `v`). By halving:
+/// entry i against entry i + k for k = 16, 8, 4, 2, 1, each step elementwise over
+/// contiguous entries (it compiles to packed instructions; four running extremes side by
+/// side compiled to shuffles). A NaN entry of `lo` or `hi` could hide others this way,
+/// which is why any NaN is reported through `bad`.
+#[inline(always)]
+fn extremes(mut lo: [f64; BLOCK], mut hi: [f64; BLOCK], mut bad: [f64; BLOCK]) -> (f64, f64) {
+    let mut k = BLOCK / 2;
+    while k > 0 {
+        for i in 0..k {
+            let (a, b) = (lo[i], lo[i + k]);
+            lo[i] = if b < a { b } else { a };
+            let (a, b) = (hi[i], hi[i + k]);
+            hi[i] = if b > a { b } else { a };
+            bad[i] += bad[i + k];
         }
+        k /= 2;
     }
-    let (mut l, mut h) = (lo[0], hi[0]);
-    for k in 1..4 {
-        l = if lo[k] < l { lo[k] } else { l };
-        h = if hi[k] > h { hi[k] } else { h };
+    if bad[0] == 0.0 {
+        (lo[0], hi[0])
+    } else {
+        (f64::NAN, f64::NAN)
     }
-    (l, h)
 }
 
 impl LuminaireLight {
@@ -418,13 +453,23 @@ fn far_field_row(
         if light.block_unlit(&soa, n, n_len) {
             continue;
         }
-        // All BLOCK lanes, the spare ones too (computed and unused).
-        for i in 0..BLOCK {
-            let r = DVec3::new(soa[0][i], soa[1][i], soa[2][i]);
-            let (wi, c, gamma) = light.far_geometry(r, n);
-            w[i] = wi;
-            cs[i] = c;
-            gs[i] = gamma;
+        // A full block: all BLOCK lanes in one loop of fixed length. A short last block:
+        // its receivers rounded up to whole vectors of 4 lanes (spare ones computed and
+        // unused); the lanes after them get no weight, so the spans below pass them over.
+        // The frame's rotation is left out for an upright luminaire (`far_geometry`).
+        let mut lanes_out = (&mut w, &mut cs, &mut gs);
+        match (light.upright, m == BLOCK) {
+            (true, true) => geometry_lanes::<true>(light, &soa, n, BLOCK, &mut lanes_out),
+            (false, true) => geometry_lanes::<false>(light, &soa, n, BLOCK, &mut lanes_out),
+            (true, false) => {
+                geometry_lanes::<true>(light, &soa, n, m.div_ceil(4) * 4, &mut lanes_out)
+            }
+            (false, false) => {
+                geometry_lanes::<false>(light, &soa, n, m.div_ceil(4) * 4, &mut lanes_out)
+            }
+        }
+        if m < BLOCK {
+            w[m.div_ceil(4) * 4..].fill(0.0);
         }
         // Most often the lit receivers of the block lie in a few neighbouring cells: then
         // they are interpolated together, branch free, without locating each angle. The
@@ -458,34 +503,40 @@ fn far_field_row(
     }
 }
 
+/// The weight and angles ([`LuminaireLight::far_geometry`]) of the first `lanes` receivers
+/// of a block (`soa`, relative to the photometric centre, m; normal `n`) into `out`'s three
+/// arrays, with the rotation left out when `UPRIGHT` (the light's frame is the world's
+/// axes). A plain loop in a function inlined into the row kernel: a closure or an iterator
+/// adaptor there would be compiled outside the kernel's instruction sets.
+#[inline(always)]
+fn geometry_lanes<const UPRIGHT: bool>(
+    light: &LuminaireLight,
+    soa: &[[f64; BLOCK]; 3],
+    n: DVec3,
+    lanes: usize,
+    out: &mut (&mut [f64; BLOCK], &mut [f64; BLOCK], &mut [f64; BLOCK]),
+) {
+    for i in 0..lanes {
+        let r = DVec3::new(soa[0][i], soa[1][i], soa[2][i]);
+        let l = if UPRIGHT { r } else { light.frame.to_local(r) };
+        (out.0[i], out.1[i], out.2[i]) = light.far_geometry_local(r, l, n);
+    }
+}
+
 /// The smallest and largest of the entries of `v` whose weight in `w` is not zero, or `None`
-/// when there are none or one of them is NaN or infinite. Four running extremes side by side
-/// over the whole fixed-size block, unlit entries replaced by ±∞ and the check by a sum of
-/// `v × 0` (NaN for a NaN or infinite entry): selects and arithmetic only, so it vectorises.
+/// when there are none or one of them is NaN or infinite: unlit entries replaced by ±∞,
+/// then [`extremes`] (selects and arithmetic only, so it vectorises).
 #[inline(always)]
 fn lit_span(v: &[f64; BLOCK], w: &[f64; BLOCK]) -> Option<(f64, f64)> {
-    let (mut lo, mut hi) = ([f64::INFINITY; 4], [f64::NEG_INFINITY; 4]);
-    let mut bad = [0.0; 4];
-    for j in 0..BLOCK / 4 {
-        for k in 0..4 {
-            let (a, lit) = (v[4 * j + k], w[4 * j + k] != 0.0);
-            let (a_lo, a_hi) = if lit {
-                (a, a)
-            } else {
-                (f64::INFINITY, f64::NEG_INFINITY)
-            };
-            lo[k] = if a_lo < lo[k] { a_lo } else { lo[k] };
-            hi[k] = if a_hi > hi[k] { a_hi } else { hi[k] };
-            bad[k] += if lit { a * 0.0 } else { 0.0 };
-        }
+    let (mut lo, mut hi, mut bad) = ([0.0; BLOCK], [0.0; BLOCK], [0.0; BLOCK]);
+    for i in 0..BLOCK {
+        let (a, lit) = (v[i], w[i] != 0.0);
+        lo[i] = if lit { a } else { f64::INFINITY };
+        hi[i] = if lit { a } else { f64::NEG_INFINITY };
+        bad[i] = if lit { a * 0.0 } else { 0.0 };
     }
-    let (mut l, mut h) = (lo[0], hi[0]);
-    for k in 1..4 {
-        l = if lo[k] < l { lo[k] } else { l };
-        h = if hi[k] > h { hi[k] } else { h };
-    }
-    let finite = bad.iter().all(|&b| b == 0.0);
-    (l <= h && finite).then_some((l, h))
+    let (l, h) = extremes(lo, hi, bad);
+    (l <= h).then_some((l, h))
 }
 
 impl Light for LuminaireLight {

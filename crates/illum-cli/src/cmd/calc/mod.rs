@@ -5,7 +5,6 @@
 pub(crate) mod files;
 pub(crate) mod progress;
 mod spectral;
-mod staged;
 pub(crate) mod summary;
 mod summary_design;
 
@@ -98,12 +97,8 @@ pub fn run(a: &CalcArgs) -> CliResult {
     match a.json.as_deref() {
         Some("-") => output::print_str(&json_text)?,
         Some(f) if streamed => output::write_file_with(Path::new(f), a.force, &inputs, |w| {
-            // The staging writer by value: its short writes inline into the serialiser.
-            let mut ser = serde_json::Serializer::new(staged::Staged::new(w));
-            serde::Serialize::serialize(&results, &mut ser)?;
-            let mut staged = ser.into_inner();
-            staged.write_all(b"\n")?;
-            staged.flush()
+            serde_json::to_writer(&mut *w, &results)?;
+            w.write_all(b"\n")
         })?,
         Some(f) => output::write_file(Path::new(f), json_text.as_bytes(), a.force, &inputs)?,
         None => {}

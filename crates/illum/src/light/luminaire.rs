@@ -508,6 +508,7 @@ fn far_field_row(
 /// arrays, with the rotation left out when `UPRIGHT` (the light's frame is the world's
 /// axes). A plain loop in a function inlined into the row kernel: a closure or an iterator
 /// adaptor there would be compiled outside the kernel's instruction sets.
+#[allow(clippy::needless_range_loop)] // the index loop is the point (see above)
 #[inline(always)]
 fn geometry_lanes<const UPRIGHT: bool>(
     light: &LuminaireLight,

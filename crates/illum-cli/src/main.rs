@@ -3,6 +3,23 @@
 //! A thin layer over the `illum` library: it parses arguments, calls the library, and formats
 //! the results. Exit codes: 0 success, 1 input error, 2 usage error (see docs/cli.md).
 
+/// `eprintln!` that cannot panic: a closed stderr (`illum … 2>&1 | head -1`) loses the line
+/// but not the run's outputs or its exit code (`eprintln!` panics, exit 101).
+macro_rules! stderr_line {
+    ($($arg:tt)*) => {{
+        use std::io::Write as _;
+        let _ = writeln!(std::io::stderr(), $($arg)*);
+    }};
+}
+
+/// `eprint!` that cannot panic (see `stderr_line!`).
+macro_rules! stderr_text {
+    ($($arg:tt)*) => {{
+        use std::io::Write as _;
+        let _ = write!(std::io::stderr(), $($arg)*);
+    }};
+}
+
 mod cmd;
 mod error;
 mod output;
@@ -72,7 +89,7 @@ fn main() -> ExitCode {
     match result {
         Ok(()) => ExitCode::SUCCESS,
         Err(e) => {
-            eprintln!("illum: error: {e}");
+            stderr_line!("illum: error: {e}");
             ExitCode::from(u8::try_from(e.code).unwrap_or(1))
         }
     }
@@ -97,7 +114,7 @@ fn clap_exit(e: &clap::Error) -> ExitCode {
     }
     let text = full_usage(&e.render().to_string());
     let text = text.strip_prefix("error: ").unwrap_or(&text);
-    eprint!("illum: error: {text}");
+    stderr_text!("illum: error: {text}");
     ExitCode::from(code)
 }
 

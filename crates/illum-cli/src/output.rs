@@ -477,7 +477,7 @@ fn remove_stale_temporaries(dir: &Path, name: &str) {
 /// temporary is on stderr and wait there, so that a test can signal the process.
 fn test_hold(tmp: &Path) {
     if cfg!(debug_assertions) && std::env::var_os("ILLUM_TEST_HOLD_TEMPORARY").is_some() {
-        eprintln!("illum: test: holding {}", tmp.display());
+        stderr_line!("illum: test: holding {}", tmp.display());
         std::thread::sleep(std::time::Duration::from_secs(60));
     }
 }
@@ -681,7 +681,7 @@ pub fn lock_dir(dir: &Path) -> CliResult<DirLock> {
     match fs4::FileExt::try_lock(&file) {
         Ok(()) => {}
         Err(fs4::TryLockError::WouldBlock) => {
-            eprintln!(
+            stderr_line!(
                 "illum: waiting for another run writing into {}",
                 dir.display()
             );

@@ -161,3 +161,32 @@ fn json_inside_the_out_set_is_refused() {
     }
     let _ = std::fs::remove_dir_all(&d);
 }
+
+/// A closed stderr (`illum … 2>&1 | head -0`) loses the messages, not the exit code or the
+/// outputs: `eprintln!` panicked there (exit 101) before the outputs were written.
+#[test]
+fn a_closed_stderr_keeps_the_exit_code_and_the_outputs() {
+    let run = |args: &[&str]| {
+        let (reader, writer) = std::io::pipe().expect("a pipe");
+        drop(reader); // closed before illum starts: every write to stderr fails
+        std::process::Command::new(env!("CARGO_BIN_EXE_illum"))
+            .args(args)
+            .stderr(writer)
+            .stdout(std::process::Stdio::null())
+            .status()
+            .expect("run illum")
+            .code()
+    };
+    assert_eq!(run(&["calc", "/nonexistent/scene.toml"]), Some(1));
+    // examples/annual.toml under calc warns (its sky and sun are the weather file's).
+    let dir = tmpdir("closed-stderr");
+    let json = dir.join("a.json");
+    let scene = repo("examples/annual.toml");
+    let out = json.to_string_lossy().into_owned();
+    assert_eq!(run(&["calc", &scene, "--quiet", "--json", &out]), Some(0));
+    assert!(
+        std::fs::metadata(&json).is_ok_and(|m| m.len() > 0),
+        "no {out}"
+    );
+    let _ = std::fs::remove_dir_all(&dir);
+}

@@ -219,3 +219,26 @@ fn row_kernel_is_within_1e_12_of_the_exact_interpolant() {
     }
     eprintln!("largest difference from the exact interpolant: {worst:e} of the peak intensity");
 }
+
+/// A receiver on an upright luminaire's axis reads the same at x = +0 and x = −0, by the
+/// point path and the row kernel, on a file whose γ = 0 intensity differs by C plane (the
+/// skipped rotation once gave the C = 180° value, 3× the C = 0° one, at −0).
+#[test]
+fn the_axis_reads_the_same_at_plus_and_minus_zero() {
+    let text = "IESNA:LM-63-2002\n[TEST] asym\nTILT=NONE\n1 -1 1 3 5 1 2 0.1 0.1 0\n1 1 10\n0 45 90\n0 90 180 270 360\n100 50 10\n200 60 10\n300 70 10\n400 80 10\n100 50 10\n";
+    let l = illum::photometry::ies::parse(text.as_bytes(), Path::new("asym.ies"), None).unwrap();
+    let (pos, down) = (DVec3::new(0.0, 0.0, 3.0), DVec3::new(0.0, 0.0, -1.0));
+    let light = LuminaireLight::new(Arc::new(l), pos, down, DVec3::X, 1.0, 1);
+    let pts = [DVec3::new(0.0, 0.0, 0.0), DVec3::new(-0.0, 0.0, 0.0)];
+    let point: Vec<f64> = pts
+        .iter()
+        .map(|&p| light.illuminance(p, DVec3::Z))
+        .collect();
+    let mut row = vec![0.0; 2];
+    light.add_illuminance(&pts, DVec3::Z, &mut row);
+    // 100 cd (C = 0°, γ = 0) at 3 m: 11.1 lx.
+    assert!((point[0] - 100.0 / 9.0).abs() < 1e-9, "{point:?}");
+    assert_eq!(point[0].to_bits(), point[1].to_bits(), "{point:?}");
+    assert_eq!(row[0].to_bits(), point[0].to_bits(), "{row:?}");
+    assert_eq!(row[1].to_bits(), point[1].to_bits(), "{row:?}");
+}

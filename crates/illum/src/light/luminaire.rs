@@ -227,7 +227,7 @@ impl LuminaireLight {
     #[inline(always)]
     fn far_geometry(&self, r: DVec3, n: DVec3) -> (f64, f64, f64) {
         let l = if self.upright {
-            r
+            r + DVec3::ZERO // −0 → +0, as the rotation's sums give on the axis
         } else {
             self.frame.to_local(r)
         };
@@ -235,9 +235,10 @@ impl LuminaireLight {
     }
 
     /// [`Self::far_geometry`] of `r` (m) given its local coordinates `l` (m): `r` itself
-    /// for an upright frame (the rotation by the world's axes gives `r`'s values, up to the
-    /// sign of a zero coordinate: only a receiver exactly on the aim axis with a −0
-    /// coordinate could see C = 0° and 180° swapped at γ = 0), else the frame's
+    /// for an upright frame plus +0 (the rotation by the world's axes gives `r`'s values,
+    /// and a sum with a +0 term turns a −0 coordinate into +0, as `r + 0` does; only a
+    /// receiver on the aim axis with both horizontal offsets −0 and below the luminaire
+    /// could then differ, by C = 0° against 180° at γ = 0), else the frame's
     /// `to_local(r)`.
     #[inline(always)]
     fn far_geometry_local(&self, r: DVec3, l: DVec3, n: DVec3) -> (f64, f64, f64) {
@@ -519,7 +520,11 @@ fn geometry_lanes<const UPRIGHT: bool>(
 ) {
     for i in 0..lanes {
         let r = DVec3::new(soa[0][i], soa[1][i], soa[2][i]);
-        let l = if UPRIGHT { r } else { light.frame.to_local(r) };
+        let l = if UPRIGHT {
+            r + DVec3::ZERO
+        } else {
+            light.frame.to_local(r)
+        };
         (out.0[i], out.1[i], out.2[i]) = light.far_geometry_local(r, l, n);
     }
 }

@@ -691,9 +691,6 @@ fn top_level<'a, 'i>(root: &'a DeTable<'i>, src: &Source) -> Result<TopLevel<'a,
         rooms: Vec::new(),
         checks: Vec::new(),
     };
-    if let Some(e) = first_unknown_table(root, src) {
-        return Err(e);
-    }
     for (k, v) in root.iter() {
         let key = k.get_ref().as_ref();
         let line = src.line(k.span().start);
@@ -743,10 +740,15 @@ fn top_level<'a, 'i>(root: &'a DeTable<'i>, src: &Source) -> Result<TopLevel<'a,
                 top.surfaces
                     .push((kind, array_of_tables(v, other, line, src)?));
             }
-            _ => return Err(unknown_table(k, v, src)),
+            _ => {} // named after the known tables, the first in file order
         }
     }
-    Ok(top)
+    // After the known tables, so that a sub-table whose parent is misspelled
+    // (`[[rooms]]` above `[[room.opening]]`) gets the message that names both.
+    match first_unknown_table(root, src) {
+        Some(e) => Err(e),
+        None => Ok(top),
+    }
 }
 
 /// Whether `key` names a top-level table a scene has.

@@ -132,7 +132,7 @@ pub fn run(a: &AnnualArgs) -> CliResult {
     if let (Some(dir), Some(m)) = (&a.out, matrices) {
         files::write_out(dir, &scene, (&prepared, &results, m), &json_text, &inputs)?;
         if !a.quiet {
-            eprintln!("illum: wrote results to {}", dir.display());
+            stderr_line!("illum: wrote results to {}", dir.display());
         }
     }
     drop(lock);

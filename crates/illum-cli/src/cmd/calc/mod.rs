@@ -115,7 +115,7 @@ pub fn run(a: &CalcArgs) -> CliResult {
         let scale = surface_scale(&a.surface_scale)?;
         files::write_out(dir, &scene, &prepared, &results, &json_text, &inputs, scale)?;
         if !a.quiet {
-            eprintln!("illum: wrote results to {}", dir.display());
+            stderr_line!("illum: wrote results to {}", dir.display());
         }
     }
     Ok(())

@@ -85,7 +85,7 @@ impl Progress for Bar {
 
     fn warning(&self, message: &str) {
         self.bar
-            .suspend(|| eprintln!("illum: warning: {}", illum::io::printable(message)));
+            .suspend(|| stderr_line!("illum: warning: {}", illum::io::printable(message)));
     }
 }
 

@@ -37,7 +37,7 @@ pub fn run(a: &GlareArgs) -> CliResult {
         other => CliError::input(format!("{}: {other}", a.image.display())),
     })?;
     if g.vertical_illuminance_lx < 380.0 {
-        eprintln!(
+        stderr_line!(
             "illum: warning: the vertical illuminance at the eye, {:.0} lx, is below 380 lx: DGP is not validated there (see dgp_low_light)",
             g.vertical_illuminance_lx
         );

@@ -55,7 +55,7 @@ fn out_format(path: &Path) -> CliResult<OutputFormat> {
 fn write_luminaire(l: &Luminaire, path: &Path, force: bool, inputs: &[&Path]) -> CliResult {
     let e = encode(l, out_format(path)?).map_err(CliError::input)?;
     for n in &e.notes {
-        eprintln!("illum: not carried: {n}");
+        stderr_line!("illum: not carried: {n}");
     }
     output::write_file(path, e.text.as_bytes(), force, inputs)
 }
@@ -70,7 +70,7 @@ pub(super) fn convert(input: &Path, output_path: &Path, force: bool, step_deg: f
         return write_luminaire(&l, output_path, force, &[input]);
     }
     let r = resample::to_type_c(&l, step_deg).map_err(CliError::usage)?;
-    eprintln!(
+    stderr_line!(
         "illum: resampled: type {} into type C every {}° in C (0–360°) and γ (0–180°), each node the type {} table's bilinear interpolant; flux {} lm → {} lm ({:+.3} %)",
         kind.letter(),
         format_number(step_deg),

@@ -69,7 +69,7 @@ pub fn run(a: &ReportArgs) -> CliResult {
         output::write_file(p, &bytes, a.force, &inputs)?;
     }
     if !a.quiet {
-        eprintln!("illum: wrote {}", a.output.display());
+        stderr_line!("illum: wrote {}", a.output.display());
     }
     Ok(())
 }

@@ -88,6 +88,15 @@ fn a_partial_year_is_warned_in_the_results() {
     assert!(one_day.contains("24 hours (1 day),"), "{one_day}");
     let half_day = annual::partial_year_warning(12).unwrap();
     assert!(half_day.contains("12 hours (0.5 days),"), "{half_day}");
+    let one_hour = annual::partial_year_warning(1).unwrap();
+    assert!(one_hour.contains("covers 1 hour, not"), "{one_hour}");
+    // A leap year is a year; two years in one file are not (ASE's 250 h nearly halves).
+    assert_eq!(annual::partial_year_warning(8784), None);
+    let two = annual::partial_year_warning(17520).unwrap();
+    assert!(
+        two.contains("17520 hours (730 days), more than a year's 8760"),
+        "{two}"
+    );
 }
 
 /// ASE's 250 h are out of reach when the occupied hours whose direct normal light exceeds

@@ -434,15 +434,36 @@ impl<'a> Gather<'a> {
 /// Hours of a (non-leap) year: what the annual metrics of LM-83 and EN 17037 are defined over.
 pub const YEAR_HOURS: usize = 8760;
 
-/// The warning for a weather file of fewer than a year's hours: its metrics are over the
-/// hours given, not a year (LM-83 and EN 17037 ask for a full year).
+/// The warning for a weather file of fewer than a year's hours, or of more than a leap
+/// year's (two years in one file): its metrics are over the hours given, not a year (LM-83
+/// and EN 17037 ask for one full year; ASE's 250 h is a count of hours, so two years nearly
+/// double it).
 pub fn partial_year_warning(hours: usize) -> Option<String> {
-    (hours < YEAR_HOURS).then(|| {
-        format!(
-            "the weather file covers {hours} hours ({}), not a year's {YEAR_HOURS}: the figures are over these hours only, not annual metrics",
-            days(hours)
-        )
-    })
+    if hours < YEAR_HOURS {
+        Some(format!(
+            "the weather file covers {}, not a year's {YEAR_HOURS}: the figures are over these hours only, not annual metrics",
+            covered(hours)
+        ))
+    } else if hours > LEAP_YEAR_HOURS {
+        Some(format!(
+            "the weather file covers {}, more than a year's {YEAR_HOURS}: the figures count every hour in it (ASE's hours, DA's and UDI's occupied hours), so they are not one year's metrics; give one year per run",
+            covered(hours)
+        ))
+    } else {
+        None
+    }
+}
+
+/// Records of a leap year: a file of more is more than a year.
+pub const LEAP_YEAR_HOURS: usize = 8784;
+
+/// "1 hour", "12 hours (0.5 days)", "144 hours (6 days)": hours, and days from a day on.
+fn covered(hours: usize) -> String {
+    let h = crate::units::count(hours, "hour", "hours");
+    match hours {
+        0..12 => h,
+        _ => format!("{h} ({})", days(hours)),
+    }
 }
 
 /// The warning for an ASE that is 0 % whatever the room: a sensor counts when it gets direct
@@ -503,9 +524,8 @@ pub fn excluded_warnings(scene: &Scene, groups: &[super::SensorGroup]) -> Vec<St
 pub fn en17037_not_assessed(w: &WeatherSummary) -> Option<String> {
     if w.hours < YEAR_HOURS {
         Some(format!(
-            "the weather file covers {} ({}), not a year: the standard's daylight hours are half of a year's {YEAR_HOURS} records",
-            crate::units::count(w.hours, "hour", "hours"),
-            days(w.hours)
+            "the weather file covers {}, not a year: the standard's daylight hours are half of a year's {YEAR_HOURS} records",
+            covered(w.hours)
         ))
     } else if w.daylit_hours == 0 {
         Some(format!(

@@ -69,13 +69,50 @@ pub(super) fn near_field_warnings(scene: &Scene) -> Vec<String> {
                 )
             }
             _ => format!(
-                "{name}: {n} receivers are closer than {} m (5 × the size of a luminous part, {} m): the far-field law is approximate there; {NEAR_FIELD_HINT}",
+                "{name}: {} closer than {} m (5 × the size of a luminous part, {} m): the far-field law is approximate there; {NEAR_FIELD_HINT}",
+                crate::units::count(n, "receiver is", "receivers are"),
                 metres(limit),
                 metres(limit / 5.0)
             ),
         });
     }
     out
+}
+
+/// The receivers exactly at a light's position (a point light's or a luminaire's photometric
+/// centre): intensity / distance² is unbounded there and illum gives 0 lx, a number that is
+/// wrong whatever it is, so each such light gets a warning naming them.
+pub(super) fn receivers_at_lights(scene: &Scene) -> Vec<String> {
+    scene
+        .lights
+        .iter()
+        .filter_map(|l| {
+            let pos = l.light.position()?;
+            let mut at: Vec<String> = Vec::new();
+            for g in &scene.grids {
+                // Only a grid whose plane passes through the light can hold it.
+                if (pos - g.corner).dot(g.normal()).abs() > 1e-9 {
+                    continue;
+                }
+                let n = (0..g.n2)
+                    .flat_map(|j| (0..g.n1).map(move |i| (i, j)))
+                    .filter(|&(i, j)| g.point(i, j) == pos)
+                    .count();
+                if n > 0 {
+                    at.push(format!("grid '{}'", g.name));
+                }
+            }
+            let points = scene.points.iter().filter(|p| p.receiver.position == pos);
+            at.extend(points.map(|p| format!("point '{}'", p.name)));
+            (!at.is_empty()).then(|| {
+                format!(
+                    "{}: {} at its position: the illuminance of a point source at distance 0 is unbounded, and it reads 0 lx there; move the receiver",
+                    l.name,
+                    at.join(", ")
+                )
+            })
+        })
+        .collect()
 }
 
 /// What the near-field warnings advise.
@@ -636,6 +673,29 @@ mod tests {
         for other in ["DL", "DL 1", "DL 1,", "DL ,2", "DL a,1", " 1,1", "DL 1,1x"] {
             assert_eq!(array_of(other), None, "{other}");
         }
+    }
+
+    /// A point and a grid point exactly at a point light's position are named (they read
+    /// 0 lx, where intensity / distance² is unbounded); a point 1 mm away is not.
+    #[test]
+    fn receivers_at_a_light_are_named() {
+        let dir = std::env::temp_dir().join(format!("illum-at-{}", std::process::id()));
+        std::fs::create_dir_all(&dir).unwrap();
+        let toml = "[[light]]\nname = \"bulb\"\ntype = \"point\"\nflux_lm = 1000\nposition = [1.0, 1.0, 0.8]\n[[grid]]\nname = \"g\"\ncorner = [0.0, 0.0, 0.8]\nedge1 = [2.0, 0.0, 0.0]\nedge2 = [0.0, 2.0, 0.0]\nspacing = 0.5\n[[point]]\nname = \"on it\"\nposition = [1.0, 1.0, 0.8]\n[[point]]\nname = \"near\"\nposition = [1.0, 1.0, 0.799]\n";
+        let path = dir.join("at.toml");
+        std::fs::write(&path, toml).unwrap();
+        let scene = crate::scene::load(&path).unwrap();
+        std::fs::remove_dir_all(&dir).unwrap();
+        let on_grid = scene.grids[0].point(2, 2) == DVec3::new(1.0, 1.0, 0.8);
+        let w = receivers_at_lights(&scene);
+        assert_eq!(w.len(), 1, "{w:#?}");
+        let want = if on_grid {
+            "bulb: grid 'g', point 'on it' at its position"
+        } else {
+            "bulb: point 'on it' at its position"
+        };
+        assert!(w[0].starts_with(want), "{}", w[0]);
+        assert!(!w[0].contains("near"), "{}", w[0]);
     }
 
     /// Six downlights of a 3 × 2 array 0.3 m above a grid (the bundled downlight is

@@ -97,6 +97,7 @@ impl Prepared {
     ) -> Result<Prepared, CalcError> {
         let mut warnings = scene.warnings.clone();
         warnings.extend(checks::near_field_warnings(scene));
+        warnings.extend(checks::receivers_at_lights(scene));
         warnings.extend(checks::facing_warnings(scene));
         warnings.extend(checks::daylight_factor_warnings(scene));
         let occluders = scene.occluders();

@@ -246,7 +246,7 @@ fn errors_name_table_key_and_line() {
         ("[[light]]\ntype = \"luminaire\"\nfile = \"missing.ies\"\nposition = [0, 0, 3]\n", 3, "file", "cannot read"),
         ("[[light]]\ntype = \"luminaire\"\nfile = \"tests/fixtures/quadrant.ies\"\nposition = [0, 0, 3]\nflux_lm = 5\n", 5, "flux_lm", "does not take"),
         ("[[grid]]\ncorner = [0, 0, 0]\nedge1 = [1, 0, 0]\nedge2 = [2, 0, 0]\npoints = [2, 2]\n", 4, "edge2", "parallel"),
-        ("[[grid]]\ncorner = [0, 0, 0]\nedge1 = [1, 0, 0]\nedge2 = [0, 1, 0]\npoints = [0, 2]\n", 5, "points", "≥ 1"),
+        ("[[grid]]\ncorner = [0, 0, 0]\nedge1 = [1, 0, 0]\nedge2 = [0, 1, 0]\npoints = [0, 2]\n", 5, "points", "whole numbers from 1 to 1e8"),
         ("[[grid]]\ncorner = [0, 0, 0]\nedge1 = [1, 0, 0]\nedge2 = [0, 1, 0]\npoints = [100000, 100000]\n", 1, "points", "more than"),
         ("[[grid]]\ncorner = [0, 0, 0]\nedge1 = [1, 0, 0]\nedge2 = [0, 1, 0]\n", 1, "points", "missing key 'points'"),
         ("[scene]\nunits = \"yd\"\n", 2, "units", "expected \"m\" or \"ft\""),
@@ -291,6 +291,9 @@ fn huge_numbers_in_messages_are_in_exponent_form() {
     assert!(e.message.ends_with("found -1e150"), "{e}");
     let e = scene("[[box]]\nmin = [0, 0, 0]\nmax = [1, 1, 1]\nreflectance = 1.5\n").unwrap_err();
     assert!(e.message.ends_with("found 1.5"), "{e}");
+    // Coordinates beyond ±1e9 m (review: a 309-digit integer for 1e308).
+    let e = scene("[[point]]\nname = \"p\"\nposition = [1e308, 0, 0]\n").unwrap_err();
+    assert!(e.message.ends_with("1e308 is beyond ±1e9"), "{e}");
 }
 
 /// A value given in a light's own emission (intensity, luminance, illuminance) is used as

@@ -411,7 +411,10 @@ impl<'a, 'i> Table<'a, 'i> {
                 return Err(self.err_at(
                     line,
                     key,
-                    format!("{} is beyond ±{MAX_COORDINATE:e}", c[i]),
+                    format!(
+                        "{} is beyond ±{MAX_COORDINATE:e}",
+                        crate::units::format_number(c[i])
+                    ),
                 ));
             }
         }
@@ -484,7 +487,7 @@ impl<'a, 'i> Table<'a, 'i> {
                     line,
                     key,
                     format!(
-                        "must be whole numbers ≥ 1, found {}",
+                        "must be whole numbers from 1 to 1e8, found {}",
                         crate::units::format_number(x)
                     ),
                 ));

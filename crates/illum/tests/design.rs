@@ -212,7 +212,7 @@ fn bad_maintenance_and_array_keys_are_refused_at_their_line() {
         (format!("{lum}rsmf = 0\n"), 5, "rsmf", "greater than 0"),
         ("[[light]]\ntype = \"sky\"\nmodel = \"cie:overcast\"\nilluminance_lx = 10000\nmaintenance_factor = 0.8\n".into(), 5, "maintenance_factor", "no maintenance factor"),
         (format!("{lum}positions = [[0, 0, 2]]\n"), 5, "positions", "not both"),
-        ("[[array]]\nfile = \"downlight.ies\"\ncorner = [0, 0, 2]\ncount = [2, 0]\nspacing = [1, 1]\n".into(), 4, "count", "≥ 1"),
+        ("[[array]]\nfile = \"downlight.ies\"\ncorner = [0, 0, 2]\ncount = [2, 0]\nspacing = [1, 1]\n".into(), 4, "count", "whole numbers from 1 to 1e8"),
         ("[[array]]\nfile = \"downlight.ies\"\ncorner = [0, 0, 2]\ncount = [2, 2]\nspacing = [1, 0]\n".into(), 5, "spacing", "greater than 0"),
         ("[[array]]\nfile = \"downlight.ies\"\ncorner = [0, 0, 2]\ncount = [2, 2]\nspacing = [1, 1]\nedge2 = [2, 0, 0]\n".into(), 6, "edge2", "parallel"),
         ("[[array]]\nfile = \"downlight.ies\"\ncorner = [0, 0, 2]\ncount = [2, 2]\nspacing = [1, 1]\nspcing = 1\n".into(), 6, "spcing", "did you mean 'spacing'?"),

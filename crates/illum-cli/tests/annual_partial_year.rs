@@ -16,16 +16,30 @@ fn repo(p: &str) -> PathBuf {
 
 /// Golden's EPW, June 1–6 only (144 records), its DATA PERIODS line saying so.
 fn six_days() -> String {
+    cut(6, None)
+}
+
+/// Golden's EPW, days 1–6 of `month` only (144 records), its DATA PERIODS line saying so,
+/// at the latitude `latitude` (degrees north) when given instead of Golden's 39.74.
+fn cut(month: u32, latitude: Option<&str>) -> String {
     let epw = std::fs::read_to_string(repo("examples/weather/USA_CO_Golden-NREL.724666_TMY3.epw"))
         .unwrap();
     let mut lines = epw.lines();
     let mut out: Vec<String> = lines.by_ref().take(7).map(String::from).collect();
+    if let Some(lat) = latitude {
+        let mut f: Vec<&str> = out[0].split(',').collect();
+        assert_eq!(f[6], "39.74", "{}", out[0]);
+        f[6] = lat;
+        out[0] = f.join(",");
+    }
     let periods = lines.next().unwrap();
     assert!(periods.starts_with("DATA PERIODS"), "{periods}");
-    out.push("DATA PERIODS,1,1,Data,Saturday, 6/ 1, 6/ 6".into());
+    out.push(format!(
+        "DATA PERIODS,1,1,Data,Saturday, {month}/ 1, {month}/ 6"
+    ));
     let june = |l: &&str| {
         let f: Vec<&str> = l.split(',').take(3).collect();
-        f[1] == "6" && (1..=6).contains(&f[2].parse::<u32>().unwrap())
+        f[1] == month.to_string() && (1..=6).contains(&f[2].parse::<u32>().unwrap())
     };
     out.extend(lines.filter(june).map(String::from));
     assert_eq!(out.len(), 8 + 144);
@@ -52,6 +66,12 @@ fn a_partial_year_is_marked_in_the_summary_csv_and_maps() {
     let (t, e) = (stdout(&o), stderr(&o));
     assert!(o.status.success(), "{e}");
     assert!(t.contains("(a partial year: 144 of 8760 hours)"), "{t}");
+    let header = t.lines().next().unwrap();
+    assert!(
+        header.starts_with("side-lit office — daylight over 144 hours (6 days) (a partial year: 144 of 8760 hours), Denver"),
+        "{header}"
+    );
+    assert!(!t.contains("annual daylight"), "{t}");
     let row = t.lines().find(|l| l.starts_with("workplane")).unwrap();
     assert!(row.ends_with(" not assessed"), "{t}");
     assert!(
@@ -71,6 +91,12 @@ fn a_partial_year_is_marked_in_the_summary_csv_and_maps() {
     let partial = ">a partial year: 144 of 8760 hours, the figures over these hours only (not annual metrics)</text>";
     let svg = std::fs::read_to_string(out.join("workplane_ase.svg")).unwrap();
     assert!(svg.contains(partial), "caption");
+    // The title says the period, and no ASE limit that 60 occupied hours cannot reach.
+    assert!(
+        svg.contains(">workplane — hours of direct sun above 1000 lx over 144 hours (6 days), mean "),
+        "ASE title"
+    );
+    assert!(!svg.contains("(ASE: &gt; 250 h)"), "no unreachable ASE limit in the title");
     assert!(
         svg.contains(">colour scale fixed at 0–60 h (the occupied hours of the weather file, a partial year)</text>"),
         "scale note"
@@ -85,5 +111,33 @@ fn a_partial_year_is_marked_in_the_summary_csv_and_maps() {
     );
     let da = std::fs::read_to_string(out.join("workplane_da.svg")).unwrap();
     assert!(da.contains(partial), "DA caption");
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
+/// A weather file without a daylit record (Golden's EPW moved to 80° N and cut to January
+/// 1–6: the sun never rises) is blamed for the dark grid, not the scene: one warning names
+/// the weather file, and no grid gets the "does the room have an opening" hint.
+#[test]
+fn a_year_without_daylight_blames_the_weather_file_not_the_room() {
+    let dir = std::env::temp_dir().join(format!("illum-annual-polar-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&dir);
+    std::fs::create_dir_all(&dir).unwrap();
+    let epw = dir.join("polar.epw");
+    std::fs::write(&epw, cut(1, Some("80.0"))).unwrap();
+    let o = illum(&[
+        "annual",
+        repo("examples/annual.toml").to_str().unwrap(),
+        "--weather",
+        epw.to_str().unwrap(),
+        "--quiet",
+    ]);
+    let (t, e) = (stdout(&o), stderr(&o));
+    assert!(o.status.success(), "{e}");
+    assert!(t.contains(": 144 hours, 0 daylit,"), "{t}");
+    assert!(
+        e.contains("illum: warning: no daylit record in the weather file: in all its 144 hours (6 days) the sun is below the horizon or the file gives no light, so every sensor reads 0 throughout, whatever the scene; check the weather file"),
+        "{e}"
+    );
+    assert!(!e.contains("opening"), "{e}");
     let _ = std::fs::remove_dir_all(&dir);
 }

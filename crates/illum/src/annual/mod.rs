@@ -63,8 +63,8 @@ pub use metrics::{
 pub use options::SKY_RINGS_COSTLY;
 pub use options::{AnnualOptions, EfficacySource, Shading, SUN_RINGS_COSTLY};
 pub use results::{
-    ase_unreachable, dark_grid_warning, en17037_not_assessed, excluded_warnings,
-    partial_year_warning, YEAR_HOURS,
+    ase_unreachable, covered, dark_grid_warning, en17037_not_assessed, excluded_warnings,
+    no_daylight_warning, partial_year_warning, LEAP_YEAR_HOURS, YEAR_HOURS,
 };
 pub use results::{
     en17037_daylight_hours, run, AnnualResults, Discretisation, GridResults, PointResults,

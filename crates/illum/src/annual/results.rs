@@ -366,6 +366,7 @@ impl<'a> Gather<'a> {
         let mut points = Vec::new();
         let mut warnings = p.warnings().to_vec();
         warnings.extend(partial_year_warning(p.weather_summary.hours));
+        warnings.extend(no_daylight_warning(&p.weather_summary));
         let not_assessed = en17037_not_assessed(&p.weather_summary);
         if let (Some(why), true) = (&not_assessed, p.groups().iter().any(|g| g.grid.is_some())) {
             warnings.push(format!("EN 17037 not assessed: {why}"));
@@ -388,7 +389,11 @@ impl<'a> Gather<'a> {
                     (0..counted.len()).filter(|&k| !counted[k]).collect();
                 let metrics = tally.finish(&g.name, sensors)?;
                 let occupied = self.occupied.iter().filter(|&&o| o).count();
-                warnings.extend(dark_grid_warning(&metrics, occupied));
+                warnings.extend(dark_grid_warning(
+                    &metrics,
+                    occupied,
+                    p.weather_summary.daylit_hours,
+                ));
                 grids.push(GridResults {
                     metrics,
                     en17037_level: level,
@@ -457,8 +462,9 @@ pub fn partial_year_warning(hours: usize) -> Option<String> {
 /// Records of a leap year: a file of more is more than a year.
 pub const LEAP_YEAR_HOURS: usize = 8784;
 
-/// "1 hour", "12 hours (0.5 days)", "144 hours (6 days)": hours, and days from a day on.
-fn covered(hours: usize) -> String {
+/// "1 hour", "12 hours (0.5 days)", "144 hours (6 days)": hours, and days from 12 hours on
+/// (the period a weather file covers, in the warnings, the summary and the maps' titles).
+pub fn covered(hours: usize) -> String {
     let h = crate::units::count(hours, "hour", "hours");
     match hours {
         0..12 => h,
@@ -539,14 +545,29 @@ pub fn en17037_not_assessed(w: &WeatherSummary) -> Option<String> {
 
 /// The warning for a grid none of whose sensors gets any light in the occupied hours
 /// (`occupied` of them), probably a mistake: no opening or pane lets the sky in, or the
-/// grid lies outside the room it was meant for.
-pub fn dark_grid_warning(m: &GridMetrics, occupied: usize) -> Option<String> {
+/// grid lies outside the room it was meant for. `None` when the weather has no daylit
+/// record at all (`daylit_hours` 0): then the weather file is the cause, not the scene
+/// ([`no_daylight_warning`]).
+pub fn dark_grid_warning(m: &GridMetrics, occupied: usize, daylit_hours: usize) -> Option<String> {
     let dark = !m.sensors.is_empty() && m.sensors.iter().all(|s| s.mean_lx == 0.0);
-    (dark && occupied > 0).then(|| {
+    (dark && occupied > 0 && daylit_hours > 0).then(|| {
         format!(
             "grid '{}': none of its {} sensors gets any daylight in the {occupied} occupied hours (0 lx throughout): does the room have an opening or a pane (`tau`) toward the sky?",
             m.name,
             m.sensors.len()
+        )
+    })
+}
+
+/// The warning for a weather file none of whose records is daylit (the sun below the
+/// horizon in all of them, or no light in the file: a polar winter, or a file cut to the
+/// night): every sensor reads 0 throughout whatever the scene. `None` when a record is
+/// daylit, or the file has none.
+pub fn no_daylight_warning(w: &WeatherSummary) -> Option<String> {
+    (w.daylit_hours == 0 && w.hours > 0).then(|| {
+        format!(
+            "no daylit record in the weather file: in all its {} the sun is below the horizon or the file gives no light, so every sensor reads 0 throughout, whatever the scene; check the weather file (its site, its period: a polar winter, a night-time cut)",
+            covered(w.hours)
         )
     })
 }

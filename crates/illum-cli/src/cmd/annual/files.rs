@@ -79,15 +79,28 @@ fn unreachable_note(scale_note: &str, o: &illum::annual::Options, top: f64) -> S
 }
 
 /// A map's title with the thresholds it was computed for (a picture read on its own):
-/// "daylight autonomy DA300", "hours of direct sun above 1000 lx (ASE: > 250 h)".
-fn map_title(suffix: &str, what: &str, o: &illum::annual::Options, unit: &str) -> String {
+/// "daylight autonomy DA300", "hours of direct sun above 1000 lx (ASE: > 250 h)". The ASE
+/// map of a partial year (`hours` records) says the period instead of "annual", and names
+/// the ASE limit only when `reachable` (below the occupied hours).
+fn map_title(
+    suffix: &str,
+    what: &str,
+    o: &illum::annual::Options,
+    unit: &str,
+    (hours, reachable): (usize, bool),
+) -> String {
     match suffix {
         "da" => format!("{what} DA{}", fixed(o.da_threshold_lx, 0)),
-        "ase" => format!(
-            "hours of direct sun above {} {unit} (ASE: > {} h)",
-            fixed(o.ase_threshold_lx, 0),
-            fixed(o.ase_hours, 0)
-        ),
+        "ase" => {
+            let mut t = format!("hours of direct sun above {} {unit}", fixed(o.ase_threshold_lx, 0));
+            if !partial_year(hours).is_empty() {
+                t = format!("{t} over {}", illum::annual::covered(hours));
+            }
+            if reachable {
+                t = format!("{t} (ASE: > {} h)", fixed(o.ase_hours, 0));
+            }
+            t
+        }
         _ => what.to_string(),
     }
 }
@@ -325,8 +338,6 @@ pub fn write_out(
                     .collect();
                 let shown = if kept.is_empty() { &values } else { &kept };
                 let mean = shown.iter().sum::<f64>() / shown.len().max(1) as f64;
-                let what = map_title(suffix, what, &results.options.metrics, unit);
-                let title = format!("{} — {what}, mean {} {u}", g.name, fixed(mean, 1));
                 // Every sensor excluded: the figures are over all of them, and so is the map.
                 let mask = if kept.is_empty() {
                     vec![false; values.len()]
@@ -337,6 +348,8 @@ pub fn write_out(
                 let (top, mut note) = map_scale(u, w.occupied_hours, w.hours);
                 let o_m = &results.options.metrics;
                 let reachable = o_m.ase_hours < top;
+                let what = map_title(suffix, what, o_m, unit, (w.hours, reachable));
+                let title = format!("{} — {what}, mean {} {u}", g.name, fixed(mean, 1));
                 let mark = (suffix == "ase" && reachable).then(|| ase_mark(shown, o_m));
                 if suffix == "ase" && !reachable {
                     note = unreachable_note(&note, o_m, top);

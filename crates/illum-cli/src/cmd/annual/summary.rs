@@ -30,6 +30,20 @@ pub(super) fn partial_year(hours: usize) -> String {
     }
 }
 
+/// What the header calls the run: "annual daylight" over a year's records (a leap year's
+/// too), "daylight over 144 hours (6 days) (a partial year: 144 of 8760 hours)" over fewer,
+/// "daylight over 17520 hours (730 days), more than a year" over more.
+fn period(hours: usize) -> String {
+    let covered = illum::annual::covered(hours);
+    if hours < YEAR_HOURS {
+        format!("daylight over {covered}{}", partial_year(hours))
+    } else if hours > illum::annual::LEAP_YEAR_HOURS {
+        format!("daylight over {covered}, more than a year")
+    } else {
+        "annual daylight".to_string()
+    }
+}
+
 /// The most characters of a site name the summary prints; a longer one is cut there and
 /// ends in "…" (an EPW's LOCATION city field is a few words; the whole name stays in
 /// results.json).
@@ -119,14 +133,14 @@ fn level(l: Option<En17037Level>, assessed: bool) -> &'static str {
 pub fn summary(r: &AnnualResults, reasons: &[Vec<String>]) -> String {
     let w = &r.weather;
     let o = &r.options.metrics;
-    let partial = partial_year(w.hours);
     let site = match site_name(&w.site) {
         name if name.is_empty() => String::new(),
         name => format!("{name} "),
     };
     let mut t = format!(
-        "{} — annual daylight, {site}({}, {}): {} hours, {} daylit, {} occupied{partial}\n",
+        "{} — {}, {site}({}, {}): {} hours, {} daylit, {} occupied\n",
         printable(&r.scene),
+        period(w.hours),
         signed_angle(w.latitude_deg, 'N', 'S'),
         signed_angle(w.longitude_deg, 'E', 'W'),
         w.hours,

@@ -233,7 +233,7 @@ fn refuse(path: &Path, force: bool, inputs: &[&Path]) -> CliResult {
     Ok(())
 }
 
-/// The value parser of output path arguments (`--out`, `-o`, `--false-colour`): any path,
+/// The value parser of path arguments (`--out`, `-o`, `--false-colour`, `--weather`): any path,
 /// the empty one too, so that `--out ''` is refused by [`refuse_empty`] as `--json ''` is
 /// ("empty output path"), not by clap's "a value is required".
 pub fn any_path() -> impl clap::builder::TypedValueParser<Value = PathBuf> {
@@ -241,23 +241,52 @@ pub fn any_path() -> impl clap::builder::TypedValueParser<Value = PathBuf> {
     clap::builder::OsStringValueParser::new().map(PathBuf::from)
 }
 
-/// An empty output path (`--json ''`) is a usage error (exit 2), refused before computing.
+/// Whether `path` is empty or only white space (`--json ' '`): no file name a user means.
+fn blank(path: &Path) -> bool {
+    path.to_str().is_some_and(|s| s.trim().is_empty())
+}
+
+/// "empty" or, for white space only, "blank (only white space)": what is wrong with a
+/// [`blank`] path.
+fn blank_word(path: &Path) -> &'static str {
+    match path.as_os_str().is_empty() {
+        true => "empty",
+        false => "blank (only white space)",
+    }
+}
+
+/// An empty or blank output path (`--json ''`, `--json ' '`) is a usage error (exit 2),
+/// refused before computing.
 pub fn refuse_empty(path: &Path) -> CliResult {
-    if path.as_os_str().is_empty() {
-        return Err(CliError::usage(
-            "empty output path: give a file name (or - for stdout where the command allows it)",
-        ));
+    if blank(path) {
+        return Err(CliError::usage(format!(
+            "{} output path: give a file name (or - for stdout where the command allows it)",
+            blank_word(path)
+        )));
     }
     Ok(())
 }
 
-/// An empty path given to the output option `option` (`--json ''`, `--out ''`, `-o ''`) is a
-/// usage error (exit 2) that names the option and what it takes (`wanted`: "a file name, or -
-/// for stdout"), refused before anything is read.
+/// An empty or blank path given to the output option `option` (`--json ''`, `--out ' '`,
+/// `-o ''`) is a usage error (exit 2) that names the option and what it takes (`wanted`: "a
+/// file name, or - for stdout"), refused before anything is read.
 pub fn refuse_empty_option(path: &Path, option: &str, wanted: &str) -> CliResult {
-    if path.as_os_str().is_empty() {
+    if blank(path) {
         return Err(CliError::usage(format!(
-            "empty output path for {option}: give {wanted}"
+            "{} output path for {option}: give {wanted}",
+            blank_word(path)
+        )));
+    }
+    Ok(())
+}
+
+/// An empty or blank path given to the input option `option` (`--weather ''`) is a usage
+/// error (exit 2) naming the option and what it takes (`wanted`: "a weather file").
+pub fn refuse_empty_input(path: &Path, option: &str, wanted: &str) -> CliResult {
+    if blank(path) {
+        return Err(CliError::usage(format!(
+            "{} path for {option}: give {wanted}",
+            blank_word(path)
         )));
     }
     Ok(())

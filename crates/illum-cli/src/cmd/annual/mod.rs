@@ -23,7 +23,7 @@ pub struct AnnualArgs {
     /// The scene file (TOML, see docs/scene.md; options in its `[annual]` table).
     pub scene: PathBuf,
     /// The weather file: EnergyPlus EPW or Radiance .wea.
-    #[arg(long, value_name = "FILE")]
+    #[arg(long, value_name = "FILE", value_parser = output::any_path())]
     pub weather: PathBuf,
     /// Write results.json, per grid and point a CSV, per grid DA/UDI/ASE maps (PNG + SVG),
     /// and the hourly matrices (float32 .npy) into DIR (created if missing; its files are
@@ -52,6 +52,7 @@ impl From<annual::AnnualError> for Failed {
 
 /// Runs the command.
 pub fn run(a: &AnnualArgs) -> CliResult {
+    output::refuse_empty_input(&a.weather, "--weather", "a weather file (.epw or .wea)")?;
     if let Some(dir) = &a.out {
         output::refuse_empty_option(dir, "--out", "a directory")?;
     }

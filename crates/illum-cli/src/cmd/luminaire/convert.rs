@@ -35,7 +35,7 @@ pub(super) struct MakeArgs {
     #[arg(long, default_value_t = 1.0)]
     step: f64,
     /// Output .ies or .ldt file.
-    #[arg(short, long)]
+    #[arg(short, long, value_parser = output::any_path())]
     output: PathBuf,
     /// Replace the output if it exists.
     #[arg(long)]
@@ -43,6 +43,7 @@ pub(super) struct MakeArgs {
 }
 
 fn out_format(path: &Path) -> CliResult<OutputFormat> {
+    output::refuse_empty_option(path, "-o/--output", "an .ies or .ldt file name")?;
     OutputFormat::from_path(path).ok_or_else(|| {
         CliError::usage(format!(
             "{}: the output must end in .ies or .ldt",

@@ -56,7 +56,7 @@ enum LuminaireCommand {
         /// Input .ies or .ldt file.
         input: PathBuf,
         /// Output .ies or .ldt file.
-        #[arg(short, long)]
+        #[arg(short, long, value_parser = output::any_path())]
         output: PathBuf,
         /// Replace the output if it exists.
         #[arg(long)]

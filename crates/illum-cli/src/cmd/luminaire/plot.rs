@@ -16,7 +16,7 @@ pub(super) struct PlotArgs {
     /// An .ies or .ldt file.
     file: PathBuf,
     /// Output picture: .svg or .png.
-    #[arg(short, long)]
+    #[arg(short, long, value_parser = output::any_path())]
     output: PathBuf,
     /// Intensities per 1000 lm of lamp flux (of luminaire flux for absolute photometry).
     #[arg(long)]
@@ -34,6 +34,7 @@ pub(super) struct PlotArgs {
 
 /// Draws and writes the picture.
 pub(super) fn plot(a: &PlotArgs) -> CliResult {
+    output::refuse_empty_option(&a.output, "-o/--output", "a picture's file name")?;
     let format = ImageFormat::from_path(&a.output).map_err(CliError::usage)?;
     let l = read(&a.file)?;
     let scale = if a.per_klm {

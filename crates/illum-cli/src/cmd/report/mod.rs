@@ -21,11 +21,11 @@ pub struct ReportArgs {
     /// The scene file (TOML, see docs/scene.md).
     pub scene: PathBuf,
     /// The HTML file to write.
-    #[arg(short, long, value_name = "FILE")]
+    #[arg(short, long, value_name = "FILE", value_parser = output::any_path())]
     pub output: PathBuf,
     /// Also print the report to this PDF file with a headless Chromium (`chromium`,
     /// `chromium-browser`, `google-chrome` on PATH, or the program in ILLUM_CHROMIUM).
-    #[arg(long, value_name = "FILE")]
+    #[arg(long, value_name = "FILE", value_parser = output::any_path())]
     pub pdf: Option<PathBuf>,
     /// Colour scale of the surfaces picture: linear, log or clipped (as `illum calc`).
     #[arg(long, value_name = "SCALE", default_value = "linear", value_parser = ["linear", "log", "clipped"])]
@@ -40,6 +40,10 @@ pub struct ReportArgs {
 
 /// Runs the command.
 pub fn run(a: &ReportArgs) -> CliResult {
+    output::refuse_empty_option(&a.output, "-o/--output", "an HTML file name")?;
+    if let Some(p) = &a.pdf {
+        output::refuse_empty_option(p, "--pdf", "a PDF file name")?;
+    }
     let scene = scene::load(&a.scene).map_err(CliError::input)?;
     let inputs: Vec<&Path> = std::iter::once(a.scene.as_path())
         .chain(scene.inputs.iter().map(PathBuf::as_path))

@@ -239,3 +239,59 @@ fn missing_directories_for_files_and_for_out_sets() {
         fs::read_dir(&out).map(|r| r.count())
     );
 }
+
+/// A blank path (white space only) is refused as an empty one is, naming the option; and
+/// `report -o ''`, `luminaire convert -o ''` and `annual --weather ''` get the same wording
+/// as the other options, not clap's "a value is required".
+#[test]
+fn blank_and_empty_paths_name_their_option() {
+    let (_d, scene) = tiny_scene("blank_paths");
+    let ies = common::repo("examples/downlight.ies");
+    let ies = ies.as_str();
+    for (args, want) in [
+        (
+            &["calc", &scene, "--json", " "][..],
+            "blank (only white space) output path for --json: give a file name, or - for stdout",
+        ),
+        (
+            &["calc", &scene, "--out", "  "][..],
+            "blank (only white space) output path for --out: give a directory",
+        ),
+        (
+            &["report", &scene, "-o", ""][..],
+            "empty output path for -o/--output: give an HTML file name",
+        ),
+        (
+            &["luminaire", "convert", ies, "-o", ""][..],
+            "empty output path for -o/--output: give an .ies or .ldt file name",
+        ),
+        (
+            &["annual", &scene, "--weather", ""][..],
+            "empty path for --weather: give a weather file (.epw or .wea)",
+        ),
+    ] {
+        let o = illum(args);
+        let e = stderr(&o);
+        assert_eq!(o.status.code(), Some(2), "{args:?}: {e}");
+        assert_eq!(e.trim_end(), format!("illum: error: {want}"), "{args:?}");
+    }
+}
+
+/// `junk = 1` at the top level is a key, not a table: named bare and called a key.
+#[test]
+fn an_unknown_top_level_key_is_called_a_key() {
+    let d = tmpdir("junk_key");
+    let p = d.join("junk.toml");
+    fs::write(&p, format!("junk = 1\n{TINY}")).unwrap();
+    let o = illum(&["calc", p.to_str().unwrap()]);
+    let e = stderr(&o);
+    assert_eq!(o.status.code(), Some(1), "{e}");
+    assert!(
+        e.starts_with(&format!(
+            "illum: error: {}:1: junk: unknown key at the top level",
+            p.display()
+        )),
+        "{e}"
+    );
+    assert!(!e.contains("[junk]") && !e.contains("unknown table"), "{e}");
+}

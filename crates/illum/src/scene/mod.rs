@@ -799,14 +799,22 @@ fn unknown_table(
     } else {
         other
     };
-    let written = quote(name, matches!(v.get_ref(), DeValue::Array(_)));
+    // `junk = 1` (a plain value, not a table or an array of them) is a key, named bare.
+    let is_table = |e: &DeValue<'_>| matches!(e, DeValue::Table(_));
+    let (written, what) = match v.get_ref() {
+        DeValue::Table(_) => (quote(name, false), "table"),
+        DeValue::Array(a) if !a.is_empty() && a.iter().all(|e| is_table(e.get_ref())) => {
+            (quote(name, true), "table")
+        }
+        _ => (name.to_string(), "key at the top level"),
+    };
     let hint = value::suggest(other, TOP_LEVEL)
         .map(|t| {
             let single = ["scene", "calc", "annual"].contains(&t);
             format!(" (did you mean {}?)", quote(t, !single))
         })
         .unwrap_or_default();
-    src.error(src.line(k.span().start), &written, "", format!("unknown table{hint}: a scene has [scene], [calc], [annual], [[light]], [[array]], [[grid]], [[point]], [[observer]], [[viewpoint]], [[surface]], [[box]], [[mesh]], [[room]], [[task]], [[escape_route]] and [[anti_panic]]"))
+    src.error(src.line(k.span().start), &written, "", format!("unknown {what}{hint}: a scene has [scene], [calc], [annual], [[light]], [[array]], [[grid]], [[point]], [[observer]], [[viewpoint]], [[surface]], [[box]], [[mesh]], [[room]], [[task]], [[escape_route]] and [[anti_panic]]"))
 }
 
 /// `[scene] units`: metres per length unit of the file.

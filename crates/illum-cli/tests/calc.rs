@@ -698,3 +698,34 @@ tau = 0.7
         .collect();
     assert_eq!(marked, excluded);
 }
+
+/// Huge finite values print in exponent form, not as long integers (a 1e25 cd point light
+/// 1 m above its receiver gave "10000000000000000905969664.0"); a scene without lights says
+/// "of 0.0 lm emitted", not "-0.0 lm".
+#[test]
+fn huge_values_print_as_exponents_and_no_flux_has_no_minus_sign() {
+    let d = tmpdir("huge");
+    let huge = d.join("huge.toml");
+    std::fs::write(
+        &huge,
+        "[[light]]\ntype = \"point\"\nposition = [0, 0, 1]\nintensity_cd = 1e25\n\n[[point]]\nposition = [0, 0, 0]\n",
+    )
+    .unwrap();
+    let o = illum(&["calc", huge.to_str().unwrap(), "--quiet"]);
+    let t = stdout(&o);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let row = t.lines().find(|l| l.starts_with("point 1")).expect("row");
+    assert!(row.ends_with(" 1.000e25"), "{t}");
+    let dark = d.join("dark.toml");
+    std::fs::write(
+        &dark,
+        "[[grid]]\ncorner = [0, 0, 0]\nedge1 = [1, 0, 0]\nedge2 = [0, 1, 0]\npoints = [2, 2]\n[[surface]]\nvertices = [[0, 0, -1], [1, 0, -1], [1, 1, -1], [0, 1, -1]]\nreflectance = 0.5\n",
+    )
+    .unwrap();
+    let o = illum(&["calc", dark.to_str().unwrap(), "--quiet"]);
+    let t = stdout(&o);
+    assert!(o.status.success(), "{}", stderr(&o));
+    assert!(t.contains("(0.00e0 of 0.0 lm emitted)"), "{t}");
+    assert!(!t.contains("-0.0"), "{t}");
+    let _ = std::fs::remove_dir_all(&d);
+}

@@ -318,22 +318,34 @@ pub fn format_number(x: f64) -> String {
 }
 
 /// `x` with `decimals` digits after the point (`format!("{x:.decimals$}")`), except that a
-/// value that rounds to zero has no minus sign: `-0.0` and `-0.01` at one decimal are `0.0`.
+/// value that rounds to zero has no minus sign: `-0.0` and `-0.01` at one decimal are `0.0`,
+/// and a magnitude of [`FIXED_LIMIT`] (1e15) or more is in exponent form with three decimals
+/// (`1.000e20`, not a 21-digit integer: a 1e305 lm source printed 306 digits).
 ///
 /// ```
 /// use illum::units::format_fixed;
 /// assert_eq!(format_fixed(-0.0, 1), "0.0");
+/// assert_eq!(format_fixed(1e20, 1), "1.000e20");
+/// assert_eq!(format_fixed(-2.5e305, 0), "-2.500e305");
+/// assert_eq!(format_fixed(999e12, 0), "999000000000000");
 /// assert_eq!(format_fixed(-0.04, 1), "0.0");
 /// assert_eq!(format_fixed(-0.06, 1), "-0.1");
 /// assert_eq!(format_fixed(2.345, 2), "2.35");
 /// ```
 pub fn format_fixed(x: f64, decimals: usize) -> String {
+    if x.is_finite() && x.abs() >= FIXED_LIMIT {
+        return format!("{x:.3e}");
+    }
     let s = format!("{x:.decimals$}");
     match s.strip_prefix('-') {
         Some(rest) if rest.bytes().all(|b| b == b'0' || b == b'.') => rest.to_string(),
         _ => s,
     }
 }
+
+/// The magnitude from which [`format_fixed`] writes an exponent: 1e15, beyond any
+/// illuminance, luminance or flux a scene holds (the sun's 1.6e9 cd/m²).
+pub const FIXED_LIMIT: f64 = 1e15;
 
 #[cfg(test)]
 mod tests {

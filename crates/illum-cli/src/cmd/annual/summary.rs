@@ -7,11 +7,7 @@ use std::fmt::Write;
 /// `v` with `decimals` decimals, and no minus sign on a value that prints as zero: −0.0, or
 /// −0.04 at one decimal, is "0.0" (every number of the summary and the maps' titles).
 pub(super) fn fixed(v: f64, decimals: usize) -> String {
-    let s = format!("{v:.decimals$}");
-    match s.strip_prefix('-') {
-        Some(rest) if rest.bytes().all(|b| b == b'0' || b == b'.') => rest.to_string(),
-        _ => s,
-    }
+    illum::units::format_fixed(v, decimals)
 }
 
 /// An angle in degrees as its size and hemisphere letter: `-105.18` → "105.18° W".

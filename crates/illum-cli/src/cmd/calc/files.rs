@@ -9,7 +9,7 @@ use illum::geometry::{convex_hull_2d, DVec3};
 use illum::illuminance::CalcGrid;
 use illum::light::{DiskLight, Light, SphereLight};
 use illum::scene::Scene;
-use illum::units::format_number;
+use illum::units::{format_fixed, format_number};
 use illum_plot::contour::{
     false_colour_svg, isolux_svg, rotate_quarter, surfaces_svg, Axis, Field, PlanMarker, PlanRoom,
     PlanTask, SurfaceScale, DF_LEVELS_PERCENT,
@@ -391,16 +391,25 @@ fn shown(g: &CalcGrid, r: &GridResults, unit: &str) -> (Vec<f64>, String, String
             r.values.iter().map(|v| 100.0 * v / df.reference).collect(),
             "% DF".into(),
             format!(
-                "{} — DFavg {:.2} %, DFmin {:.2} %, DFmax {:.2} % (Eavg {:.0} {unit})",
-                g.name, df.mean_percent, df.min_percent, df.max_percent, s.mean
+                "{} — DFavg {:.2} %, DFmin {:.2} %, DFmax {:.2} % (Eavg {} {unit})",
+                g.name,
+                df.mean_percent,
+                df.min_percent,
+                df.max_percent,
+                format_fixed(s.mean, 0)
             ),
         ),
         None => (
             r.values.clone(),
             unit.to_string(),
             format!(
-                "{} — Eavg {:.0} {unit}, Emin {:.0}, Emax {:.0}, U0 {:.2}, Ud {:.2}",
-                g.name, s.mean, s.min, s.max, s.u0, s.ud
+                "{} — Eavg {} {unit}, Emin {}, Emax {}, U0 {:.2}, Ud {:.2}",
+                g.name,
+                format_fixed(s.mean, 0),
+                format_fixed(s.min, 0),
+                format_fixed(s.max, 0),
+                s.u0,
+                s.ud
             ),
         ),
     }

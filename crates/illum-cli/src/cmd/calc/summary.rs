@@ -137,7 +137,7 @@ fn requirement(t: &mut String, g: &GridResults, unit: &str) {
             let cmp = if v.pass { "≥" } else { "<" };
             match v.criterion {
                 illum::calc::Criterion::MeanIlluminance => {
-                    format!("Em {:.0} {unit} {cmp} {}", v.value, v.limit)
+                    format!("Em {} {unit} {cmp} {}", format_fixed(v.value, 0), v.limit)
                 }
                 illum::calc::Criterion::Uniformity => {
                     format!("U0 {:.2} {cmp} {}", v.value, v.limit)
@@ -191,7 +191,9 @@ pub fn verdict(v: &illum::compliance::Verdict) -> String {
     use illum::compliance::Criterion;
     let cmp = if v.pass { "≥" } else { "<" };
     match v.criterion {
-        Criterion::MeanIlluminance => format!("Em {:.0} lx {cmp} {}", v.value, v.limit),
+        Criterion::MeanIlluminance => {
+            format!("Em {} lx {cmp} {}", format_fixed(v.value, 0), v.limit)
+        }
         Criterion::MinIlluminance => format!("Emin {:.2} lx {cmp} {}", v.value, v.limit),
         Criterion::Uniformity => format!("U0 {:.2} {cmp} {}", v.value, v.limit),
         Criterion::MinToMax => {
@@ -230,13 +232,13 @@ const LOST_SHOWN: f64 = 0.01;
 fn interreflection(t: &mut String, ir: &Interreflection, flux: &str) {
     let _ = writeln!(
         t,
-        "interreflection: {} patches, {}{}, undistributed flux {:.3} {flux} ({:.2e} of {:.1} {flux} emitted)",
+        "interreflection: {} patches, {}{}, undistributed flux {} {flux} ({:.2e} of {} {flux} emitted)",
         ir.patches,
         illum::units::count(ir.iterations, "sweep", "sweeps"),
         if ir.converged { "" } else { " (NOT converged)" },
-        ir.residual_flux,
+        format_fixed(ir.residual_flux, 3),
         ir.residual_fraction,
-        ir.emitted_flux
+        format_fixed(ir.emitted_flux, 1)
     );
     if ir.lost_fraction >= LOST_SHOWN {
         let _ = writeln!(

@@ -292,6 +292,52 @@ pub fn refuse_empty_input(path: &Path, option: &str, wanted: &str) -> CliResult 
     Ok(())
 }
 
+/// The files in `dir` that look like an `--out` set's (`is_set_file(dir, name)`) but are not
+/// among the names this run writes (`written`): another scene's grids, or grids this scene
+/// no longer has, left by an earlier run; sorted. They are never removed (they may be the
+/// user's), only named by [`stale_warning`].
+pub fn stale_files(
+    dir: &Path,
+    written: &[String],
+    is_set_file: &dyn Fn(&Path, &str) -> bool,
+) -> Vec<String> {
+    let Ok(entries) = fs::read_dir(dir) else {
+        return Vec::new();
+    };
+    let mut names: Vec<String> = entries
+        .filter_map(Result::ok)
+        .filter(|e| e.file_type().is_ok_and(|t| t.is_file()))
+        .filter_map(|e| e.file_name().into_string().ok())
+        .filter(|n| is_set_file(dir, n) && !written.contains(n))
+        .collect();
+    names.sort();
+    names
+}
+
+/// The most [`stale_files`] a warning names; the rest are counted.
+const STALE_SHOWN: usize = 6;
+
+/// The warning for [`stale_files`] in `dir`: "out: 3 files of an earlier run are not part of
+/// this run's set and stay as they were: a.csv, a_false_colour.png, a_isolux.svg; …".
+pub fn stale_warning(dir: &Path, names: &[String]) -> Option<String> {
+    if names.is_empty() {
+        return None;
+    }
+    let shown = names[..names.len().min(STALE_SHOWN)].join(", ");
+    let more = match names.len().saturating_sub(STALE_SHOWN) {
+        0 => String::new(),
+        n => format!(" and {n} more"),
+    };
+    Some(format!(
+        "{}: {} of an earlier run {} not part of this run's set and {} as {} were: {shown}{more}; remove them, or write into an empty directory, so as not to mix them up with this run's",
+        dir.display(),
+        illum::units::count(names.len(), "file", "files"),
+        if names.len() == 1 { "is" } else { "are" },
+        if names.len() == 1 { "stays" } else { "stay" },
+        if names.len() == 1 { "it" } else { "they" },
+    ))
+}
+
 /// Creates and removes a temporary file in `dir`: the only sure test that it is writable.
 /// An existing file `what` (given `--force`) is named as one that cannot be replaced: it is
 /// replaced by a temporary written beside it.

@@ -729,3 +729,37 @@ fn huge_values_print_as_exponents_and_no_flux_has_no_minus_sign() {
     assert!(!t.contains("-0.0"), "{t}");
     let _ = std::fs::remove_dir_all(&d);
 }
+
+/// `--out DIR` into a directory holding another scene's set warns, naming the files this
+/// run does not write (they stay: they may be the user's); a file no set writes is not named.
+#[test]
+fn out_names_another_runs_files_left_in_the_directory() {
+    let d = tmpdir("stale");
+    let scene = |grid: &str| {
+        let p = d.join(format!("{grid}.toml"));
+        std::fs::write(
+            &p,
+            format!("[[light]]\ntype = \"point\"\nposition = [0.5, 0.5, 2]\nintensity_cd = 100\n\n[[grid]]\nname = \"{grid}\"\ncorner = [0, 0, 0]\nedge1 = [1, 0, 0]\nedge2 = [0, 1, 0]\npoints = [2, 2]\n"),
+        )
+        .unwrap();
+        p
+    };
+    let out = d.join("out");
+    let run = |grid: &str| illum(&["calc", scene(grid).to_str().unwrap(), "--out", out.to_str().unwrap(), "--quiet"]);
+    let o = run("left");
+    assert!(o.status.success(), "{}", stderr(&o));
+    assert!(!stderr(&o).contains("earlier run"), "{}", stderr(&o));
+    std::fs::write(out.join("notes.csv"), "mine\n").unwrap();
+    let o = run("right");
+    let e = stderr(&o);
+    assert!(o.status.success(), "{e}");
+    assert!(
+        e.contains(&format!(
+            "illum: warning: {}: 3 files of an earlier run are not part of this run's set and stay as they were: left.csv, left_false_colour.png, left_isolux.svg; remove them",
+            out.display()
+        )),
+        "{e}"
+    );
+    assert!(out.join("left.csv").is_file() && out.join("notes.csv").is_file());
+    let _ = std::fs::remove_dir_all(&d);
+}

@@ -143,6 +143,19 @@ fn base_names(scene: &Scene) -> Vec<String> {
         .collect()
 }
 
+/// Whether `name` is a file an `--out` set of `illum annual` writes for a grid or point:
+/// `NAME_annual.csv` or a map `NAME_da.svg`, `NAME_udi.png`, … (for
+/// [`crate::output::stale_files`]; `dir` is not needed).
+pub fn is_set_file(_dir: &Path, name: &str) -> bool {
+    let Some(stem) = name
+        .strip_suffix(".svg")
+        .or_else(|| name.strip_suffix(".png"))
+    else {
+        return name.ends_with("_annual.csv");
+    };
+    MAPS.iter().any(|(m, ..)| stem.ends_with(&format!("_{m}")))
+}
+
 /// The names of the files `--out` writes.
 pub fn out_file_names(scene: &Scene) -> Vec<String> {
     let mut names: Vec<String> = ["results.json", "hourly.npy", "direct_sun.npy", "hours.csv"]

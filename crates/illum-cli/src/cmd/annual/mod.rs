@@ -74,8 +74,13 @@ pub fn run(a: &AnnualArgs) -> CliResult {
     if let Some(dir) = &a.out {
         output::check_output_dir(dir, &inputs)?;
         if dir.is_dir() {
-            for name in files::out_file_names(&scene) {
+            let names = files::out_file_names(&scene);
+            for name in &names {
                 output::check_output_file(&dir.join(name), true, &inputs)?;
+            }
+            let stale = output::stale_files(dir, &names, &files::is_set_file);
+            if let Some(w) = output::stale_warning(dir, &stale) {
+                stderr_line!("illum: warning: {}", illum::io::printable(&w));
             }
         }
     }

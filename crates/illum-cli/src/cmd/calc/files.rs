@@ -325,6 +325,18 @@ pub fn out_file_names(scene: &Scene, surfaces: bool) -> Vec<String> {
     names
 }
 
+/// Whether `name` in `dir` is a file an `--out` set of `illum calc` writes: a grid's
+/// `_isolux.svg`, `_false_colour.png` or spectral map, or a `.csv` beside its
+/// `_isolux.svg` (for [`crate::output::stale_files`]).
+pub fn is_set_file(dir: &Path, name: &str) -> bool {
+    let map = name.ends_with("_isolux.svg")
+        || name.ends_with("_false_colour.png")
+        || super::spectral::MAPS.iter().any(|m| name.ends_with(&format!("_{m}")));
+    map || name
+        .strip_suffix(".csv")
+        .is_some_and(|stem| dir.join(format!("{stem}_isolux.svg")).is_file())
+}
+
 /// Writes every file of `--out` into `dir` (created if missing).
 pub fn write_out(
     dir: &Path,

@@ -75,8 +75,13 @@ pub fn run(a: &CalcArgs) -> CliResult {
     if let Some(dir) = &a.out {
         output::check_output_dir(dir, &inputs)?;
         if dir.is_dir() {
-            for name in files::out_file_names(&scene, scene.interreflection()) {
+            let names = files::out_file_names(&scene, scene.interreflection());
+            for name in &names {
                 output::check_output_file(&dir.join(name), true, &inputs)?;
+            }
+            let stale = output::stale_files(dir, &names, &files::is_set_file);
+            if let Some(w) = output::stale_warning(dir, &stale) {
+                stderr_line!("illum: warning: {}", illum::io::printable(&w));
             }
         }
     }

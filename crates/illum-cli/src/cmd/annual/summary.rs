@@ -3,6 +3,7 @@
 use illum::annual::{AnnualResults, En17037Check, En17037Level, GridResults, YEAR_HOURS};
 use illum::io::printable;
 use std::fmt::Write;
+use unicode_width::{UnicodeWidthChar, UnicodeWidthStr};
 
 /// `v` with `decimals` decimals, and no minus sign on a value that prints as zero: −0.0, or
 /// −0.04 at one decimal, is "0.0" (every number of the summary and the maps' titles).
@@ -55,18 +56,41 @@ fn site_name(site: &str) -> String {
     if name.chars().count() <= SITE_NAME_CHARS {
         return name;
     }
-    let cut: String = name.chars().take(SITE_NAME_CHARS - 1).collect();
-    format!("{}…", cut.trim_end())
+    let mut end = name
+        .char_indices()
+        .nth(SITE_NAME_CHARS - 1)
+        .map_or(name.len(), |(k, _)| k);
+    // Not between a letter and its combining marks (zero-width: "é" as e + U+0301).
+    while end > 0 && name[end..].chars().next().is_some_and(combining) {
+        end = name[..end].char_indices().last().map_or(0, |(k, _)| k);
+    }
+    format!("{}…", name[..end].trim_end())
 }
 
-/// The width of the table's first column: its heading's 24 characters, or the longest grid
-/// name (as printed), so that the columns after it stay in line.
+/// A character drawn over the one before it (a combining accent, U+0301), of no width of
+/// its own; a site name is not cut before one.
+fn combining(c: char) -> bool {
+    c.width() == Some(0) && !c.is_control()
+}
+
+/// `s` padded with spaces to `width` terminal columns, by its display width (a CJK
+/// character takes two columns, a combining accent none), not its count of characters.
+fn pad(s: &str, width: usize) -> String {
+    format!("{s}{}", " ".repeat(width.saturating_sub(s.width())))
+}
+
+/// The width of the table's first column, in terminal columns: its heading's 24, or the
+/// longest grid name's display width (as printed), so that the columns after it stay in line.
 fn name_width(r: &AnnualResults) -> usize {
-    let longest = r
-        .grids
-        .iter()
-        .map(|g| printable(&g.metrics.name).chars().count());
+    let longest = r.grids.iter().map(|g| printable(&g.metrics.name).width());
     longest.max().unwrap_or(0).max(24)
+}
+
+/// The width of the points' name column: 18 columns, or the longest point name's display
+/// width, so that the points' figures stay in line.
+fn point_width(r: &AnnualResults) -> usize {
+    let longest = r.points.iter().map(|p| printable(&p.name).width());
+    longest.max().unwrap_or(0).max(18)
 }
 
 /// The usual limit on ASE1000,250h (IES LM-83's metric), % of the sensors: LEED v4's EQ
@@ -166,8 +190,8 @@ pub fn summary(r: &AnnualResults, reasons: &[Vec<String>]) -> String {
     if !r.grids.is_empty() {
         let _ = writeln!(
             t,
-            "{:<nw$} {:>7} {:>9} {:>9} {:>8} {:>8} {:>8} {:>8} {:>8} {:>lw$}",
-            "grid",
+            "{} {:>7} {:>9} {:>9} {:>8} {:>8} {:>8} {:>8} {:>8} {:>lw$}",
+            pad("grid", nw),
             "sensors",
             format!("sDA{da}"),
             format!("ASE{ase}"),
@@ -187,8 +211,8 @@ pub fn summary(r: &AnnualResults, reasons: &[Vec<String>]) -> String {
             .map_or("—".to_string(), |a| format!("{} %", fixed(a, 1)));
         let _ = writeln!(
             t,
-            "{:<nw$} {:>7} {:>9} {:>9} {:>8} {:>8} {:>8} {:>8} {:>8} {:>lw$}",
-            printable(&m.name),
+            "{} {:>7} {:>9} {:>9} {:>8} {:>8} {:>8} {:>8} {:>8} {:>lw$}",
+            pad(&printable(&m.name), nw),
             m.sensors.len(),
             format!("{} %", fixed(m.sda_percent, 1)),
             ase,
@@ -230,12 +254,13 @@ pub fn summary(r: &AnnualResults, reasons: &[Vec<String>]) -> String {
             g.metrics.sensors.len()
         );
     }
+    let pw = point_width(r);
     for p in &r.points {
         let m = &p.metrics;
         let _ = writeln!(
             t,
-            "point {:<18} DA{da} {} %, mean {} {} over the occupied hours, {} h of direct sun > {ase} {}",
-            printable(&p.name),
+            "point {} DA{da} {} %, mean {} {} over the occupied hours, {} h of direct sun > {ase} {}",
+            pad(&printable(&p.name), pw),
             fixed(m.da_percent, 1),
             fixed(m.mean_lx, 0),
             r.unit,
@@ -429,6 +454,70 @@ mod tests {
             "{first}"
         );
         assert!(first.chars().count() < 200, "{first}");
+    }
+
+    /// The display width, in terminal columns, of `l` up to the end of `w` in it.
+    fn columns_to_end_of(l: &str, w: &str) -> Option<usize> {
+        use unicode_width::UnicodeWidthStr;
+        l.find(w).map(|b| l[..b + w.len()].width())
+    }
+
+    /// A CJK grid name (two columns a character) is padded by its display width: the
+    /// heading's and the row's columns line up on a terminal (they were padded by chars).
+    #[test]
+    fn a_cjk_grid_name_keeps_the_columns_in_line() {
+        let mut r = result("Golden", 8760, 41.7, Vec::new());
+        r.grids[0].metrics.name = "東京オフィス 3階 作業面".into();
+        let t = summary(&r, &[]);
+        let head = t.lines().find(|l| l.starts_with("grid ")).expect("heading");
+        let row = t.lines().find(|l| l.starts_with("東京")).expect("row");
+        assert_eq!(
+            columns_to_end_of(head, "sDA300"),
+            columns_to_end_of(row, "47.9 %"),
+            "{t}"
+        );
+    }
+
+    /// A point name longer than the points' 18 columns widens their name column: every
+    /// point's "DA300" starts at the same column.
+    #[test]
+    fn a_long_point_name_keeps_the_points_in_line() {
+        let mut r = result("Golden", 8760, 41.7, Vec::new());
+        let metrics = illum::annual::SensorMetrics {
+            da_percent: 50.0,
+            cda_percent: 60.0,
+            udi_percent: UdiPercent::default(),
+            ase_hours: Some(0),
+            sun_hours: Some(0),
+            mean_lx: 300.0,
+        };
+        for name in ["desk", "the reading corner by the east window", "受付"] {
+            r.points.push(illum::annual::PointResults {
+                name: name.into(),
+                metrics: metrics.clone(),
+            });
+        }
+        let t = summary(&r, &[]);
+        let cols: Vec<Option<usize>> = t
+            .lines()
+            .filter(|l| l.starts_with("point "))
+            .map(|l| columns_to_end_of(l, " DA300"))
+            .collect();
+        assert_eq!(cols.len(), 3, "{t}");
+        assert!(cols.iter().all(|c| c.is_some() && *c == cols[0]), "{t}");
+    }
+
+    /// A site name cut at 60 characters is not cut between a letter and its combining
+    /// accent ("e" + U+0301 at the 59th and 60th characters): the letter goes with it.
+    #[test]
+    fn a_long_site_name_is_not_cut_inside_a_combined_letter() {
+        let site = format!("{}e\u{301}{}", "x".repeat(58), "y".repeat(20));
+        let t = summary(&result(&site, 8760, 0.0, Vec::new()), &[]);
+        let first = t.lines().next().expect("header");
+        assert!(
+            first.contains(&format!("annual daylight, {}… (39.74° N", "x".repeat(58))),
+            "{first}"
+        );
     }
 
     /// Six days of weather: EN 17037 (a year's daylight hours) is "not assessed", with the

@@ -41,6 +41,15 @@ fn period(hours: usize) -> String {
     }
 }
 
+/// The settings line's mark of `[annual] patch_direct_points` other than the default 1:
+/// ", each patch's direct light at 3 points" (empty for 1).
+fn patch_points(n: usize) -> String {
+    match n {
+        1 => String::new(),
+        n => format!(", each patch's direct light at {n} points"),
+    }
+}
+
 /// The most characters of a site name the summary prints; a longer one is cut there and
 /// ends in "…" (an EPW's LOCATION city field is a few words; the whole name stays in
 /// results.json).
@@ -170,13 +179,14 @@ pub fn summary(r: &AnnualResults, reasons: &[Vec<String>]) -> String {
     let d = &r.discretisation;
     let _ = writeln!(
         t,
-        "sky: {} nodes ({}° grid), interreflection: {} patches × {} nodes{}",
+        "sky: {} nodes ({}° grid), interreflection: {} patches × {} nodes{}{}",
         d.sky_nodes,
         fixed(d.sky_step_deg, 0),
         d.patches,
         d.indirect_nodes,
         d.indirect_sun_nodes
-            .map_or(String::new(), |n| format!(", the sun's {n} nodes"))
+            .map_or(String::new(), |n| format!(", the sun's {n} nodes")),
+        patch_points(r.options.patch_direct_points)
     );
     let (da, sda_t, ase, ase_h) = (
         fixed(o.da_threshold_lx, 0),
@@ -517,6 +527,22 @@ mod tests {
         assert!(
             first.contains(&format!("annual daylight, {}… (39.74° N", "x".repeat(58))),
             "{first}"
+        );
+    }
+
+    /// `patch_direct_points = 3` is on the settings line; the default 1 adds nothing.
+    #[test]
+    fn patch_direct_points_is_on_the_settings_line() {
+        let mut r = result("Golden", 8760, 0.0, Vec::new());
+        let line = |r: &AnnualResults| {
+            let t = summary(r, &[]);
+            t.lines().find(|l| l.starts_with("sky: ")).expect("settings").to_string()
+        };
+        assert_eq!(line(&r), "sky: 1 nodes (6° grid), interreflection: 1 patches × 1 nodes");
+        r.options.patch_direct_points = 3;
+        assert_eq!(
+            line(&r),
+            "sky: 1 nodes (6° grid), interreflection: 1 patches × 1 nodes, each patch's direct light at 3 points"
         );
     }
 

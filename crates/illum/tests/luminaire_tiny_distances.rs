@@ -79,3 +79,33 @@ fn an_overflowing_receiver_is_named_with_its_light() {
         r.points[0]
     );
 }
+
+/// The light named for a value that is not finite is the one whose own direct illuminance
+/// is not finite, not the nearest (review: "names the light nearest by position"): a faint
+/// point light 1e-160 m from the receiver gives 1e-30 cd / 1e-320 m² ≈ 1e290 lx, finite,
+/// while a 1000 cd one 1e-154 m away overflows; the distance prints as written (1e-160 m,
+/// not the root of a subnormal square, 9.99994e-161).
+#[test]
+fn the_light_that_overflows_is_named_not_the_nearest() {
+    let light = |name: &str, z: &str, cd: &str| {
+        format!("[[light]]\nname = \"{name}\"\ntype = \"point\"\nposition = [0, 0, {z}]\nintensity_cd = {cd}\n")
+    };
+    let point = "[[point]]\nname = \"p\"\nposition = [0, 0, 0]\n";
+    let run = |text: String| {
+        let dir = Path::new(env!("CARGO_MANIFEST_DIR"));
+        let scene = illum::scene::parse(&text, &dir.join("t.toml"), dir).unwrap();
+        illum::calc::run(&scene, &illum::calc::Options::default())
+            .unwrap_err()
+            .to_string()
+    };
+    let two = light("faint", "1e-160", "1e-30") + &light("bright", "1e-154", "1000") + point;
+    assert_eq!(
+        run(two),
+        "point 'p': the value is not finite (the receiver at (0, 0, 0) m is 1e-154 m from light 'bright': its illuminance there, intensity / distance², is beyond the largest number a double holds (1.8e308); move the receiver or the light)"
+    );
+    let near = light("near", "1e-160", "1000") + point;
+    assert!(
+        run(near).contains("is 1e-160 m from light 'near'"),
+        "the distance as written"
+    );
+}

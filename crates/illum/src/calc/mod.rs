@@ -180,7 +180,13 @@ pub fn run_prepared(
         if let Some(k) = values.iter().position(|v| !v.is_finite()) {
             return Err(CalcError::NotFinite {
                 grid: g.name.clone(),
-                cause: not_finite_cause(scene, g.point(k % g.n1.max(1), k / g.n1.max(1))),
+                cause: not_finite_cause(
+                    scene,
+                    Receiver {
+                        position: g.point(k % g.n1.max(1), k / g.n1.max(1)),
+                        normal: g.normal(),
+                    },
+                ),
             });
         }
         // Points inside or on a solid are left out of the statistics (and reported).
@@ -327,7 +333,7 @@ fn points(
     if let Some(k) = values.iter().position(|v| !v.is_finite()) {
         return Err(CalcError::PointNotFinite {
             point: scene.points[k].name.clone(),
-            cause: not_finite_cause(scene, scene.points[k].receiver.position),
+            cause: not_finite_cause(scene, scene.points[k].receiver),
         });
     }
     let mut out: Vec<PointResult> = scene
@@ -348,7 +354,7 @@ fn points(
     if let Some(k) = out.iter().position(|p| !p.value.is_finite()) {
         return Err(CalcError::PointNotFinite {
             point: out[k].name.clone(),
-            cause: not_finite_cause(scene, scene.points[k].receiver.position),
+            cause: not_finite_cause(scene, scene.points[k].receiver),
         });
     }
     Ok(out)
@@ -359,27 +365,68 @@ fn points(
 /// d < √(I / 1.8e308) — about 2e-153 m for 1000 cd; 1e-100 m covers intensities up to 1e108 cd.
 const OVERFLOW_DISTANCE_M: f64 = 1e-100;
 
-/// Why the value at the receiver `p` (m) is not finite, for [`CalcError::NotFinite`]: the
-/// light whose position is nearest, when it is within [`OVERFLOW_DISTANCE_M`] ("the receiver
-/// at (0, 0, 0) m is 1e-154 m from light 'downlight': …"), or the lights' emissions.
-pub fn not_finite_cause(scene: &Scene, p: DVec3) -> String {
+/// Why the value at the receiver `r` is not finite, for [`CalcError::NotFinite`]: each
+/// light's unoccluded direct illuminance there is computed, and the first light whose value
+/// is not finite is named — with its distance when it is within [`OVERFLOW_DISTANCE_M`]
+/// ("the receiver at (0, 0, 0) m is 1e-154 m from light 'downlight': …"); otherwise the
+/// lights whose finite values overflow their sum, or, when neither, that the cause could not
+/// be attributed to a light's direct light.
+pub fn not_finite_cause(scene: &Scene, r: Receiver) -> String {
     let fmt = crate::units::format_number;
+    let p = r.position;
     let at = format!("({}, {}, {}) m", fmt(p.x), fmt(p.y), fmt(p.z));
-    let nearest = scene
+    let values: Vec<(&crate::scene::SceneLight, f64)> = scene
         .lights
         .iter()
-        .filter_map(|l| Some((l, l.light.position()?.distance(p))))
-        .min_by(|a, b| a.1.total_cmp(&b.1));
-    match nearest {
-        Some((l, d)) if d < OVERFLOW_DISTANCE_M => format!(
-            "the receiver at {at} is {} m from light '{}': its illuminance there, intensity / distance², is beyond the largest number a double holds (1.8e308); move the receiver or the light",
-            fmt(d),
-            l.name
+        .map(|l| (l, l.light.illuminance(p, r.normal)))
+        .collect();
+    let bad: Vec<&str> = values
+        .iter()
+        .filter(|(_, v)| !v.is_finite())
+        .map(|(l, _)| l.name.as_str())
+        .collect();
+    if let Some(&(l, v)) = values.iter().find(|(_, v)| !v.is_finite()) {
+        let others = match bad.len() {
+            1 => String::new(),
+            n => format!(" (and {} more: {})", n - 1, bad[1..].join(", ")),
+        };
+        let d = l.light.position().map(|q| distance(q, p));
+        return match d {
+            Some(d) if d < OVERFLOW_DISTANCE_M => format!(
+                "the receiver at {at} is {} m from light '{}'{others}: its illuminance there, intensity / distance², is beyond the largest number a double holds (1.8e308); move the receiver or the light",
+                fmt(d),
+                l.name
+            ),
+            _ => format!(
+                "at the receiver {at}, light '{}'{others} gives a direct illuminance that is not finite ({}); check its emission and its position",
+                l.name,
+                fmt(v)
+            ),
+        };
+    }
+    let sum: f64 = values.iter().map(|(_, v)| v).sum();
+    match values.iter().max_by(|a, b| a.1.total_cmp(&b.1)) {
+        Some((l, v)) if !sum.is_finite() => format!(
+            "at the receiver {at}: the lights' direct illuminances are each finite but add up beyond the largest number a double holds (1.8e308); the largest is light '{}'s, {}; lower the emissions",
+            l.name,
+            fmt(*v)
         ),
         _ => format!(
-            "at the receiver {at}: the lights' emissions are too large to add up; otherwise please report this"
+            "at the receiver {at}: not attributable to a light (each light's unoccluded direct illuminance there is finite, {} in all); please report this",
+            fmt(sum)
         ),
     }
+}
+
+/// |a − b| without underflow: the difference scaled by its largest component first, so
+/// that 1e-160 m is 1e-160, not a square root of a subnormal (9.99994e-161).
+fn distance(a: DVec3, b: DVec3) -> f64 {
+    let v = a - b;
+    let m = v.abs().max_element();
+    if m == 0.0 || !m.is_finite() {
+        return m;
+    }
+    m * (v / m).length()
 }
 
 /// The undistributed share of the emitted flux.

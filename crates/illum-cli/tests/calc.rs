@@ -763,3 +763,24 @@ fn out_names_another_runs_files_left_in_the_directory() {
     assert!(out.join("left.csv").is_file() && out.join("notes.csv").is_file());
     let _ = std::fs::remove_dir_all(&d);
 }
+
+/// A grid name longer than the summary's 32-column name field widens it: the heading and
+/// the row keep their columns in line (a 42-character name pushed the row's figures right).
+#[test]
+fn a_long_grid_name_keeps_the_summary_in_line() {
+    let d = tmpdir("long_name");
+    let p = d.join("long.toml");
+    let name = "ground floor open plan workplane, east wing";
+    std::fs::write(
+        &p,
+        format!("[[light]]\ntype = \"point\"\nposition = [0.5, 0.5, 2]\nintensity_cd = 100\n\n[[grid]]\nname = \"{name}\"\ncorner = [0, 0, 0]\nedge1 = [1, 0, 0]\nedge2 = [0, 1, 0]\npoints = [2, 2]\n"),
+    )
+    .unwrap();
+    let o = illum(&["calc", p.to_str().unwrap(), "--quiet"]);
+    let t = stdout(&o);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let head = t.lines().find(|l| l.starts_with("grid ")).expect("heading");
+    let row = t.lines().find(|l| l.starts_with(name)).expect("row");
+    assert_eq!(head.chars().count(), row.chars().count(), "{t}");
+    let _ = std::fs::remove_dir_all(&d);
+}

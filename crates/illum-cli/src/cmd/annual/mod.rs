@@ -5,7 +5,7 @@
 mod files;
 mod glazing;
 mod npy;
-mod summary;
+pub(crate) mod summary;
 
 use crate::cmd::calc::progress::Bar;
 use crate::error::{CliError, CliResult};

@@ -84,7 +84,7 @@ fn combining(c: char) -> bool {
 
 /// `s` padded with spaces to `width` terminal columns, by its display width (a CJK
 /// character takes two columns, a combining accent none), not its count of characters.
-fn pad(s: &str, width: usize) -> String {
+pub(crate) fn pad(s: &str, width: usize) -> String {
     format!("{s}{}", " ".repeat(width.saturating_sub(s.width())))
 }
 

@@ -5,7 +5,9 @@ use illum::compliance::CheckResult;
 use illum::io::printable;
 use illum::scene::Scene;
 use illum::units::format_fixed;
+use crate::cmd::annual::summary::pad;
 use std::fmt::Write;
+use unicode_width::UnicodeWidthStr;
 
 /// The summary: a header, a line per grid and point, the requirement checks, how shadows
 /// were computed and the interreflection's figures.
@@ -56,21 +58,35 @@ fn mean(v: &[f64]) -> f64 {
     v.iter().sum::<f64>() / v.len().max(1) as f64
 }
 
+/// The width of the grids' name column, in terminal columns: 32, or the longest grid name's
+/// display width (as printed), so that the figures after it stay in line.
+fn grid_width(grids: &[GridResults]) -> usize {
+    let longest = grids.iter().map(|g| printable(&g.name).width());
+    longest.max().unwrap_or(0).max(32)
+}
+
 fn grids(t: &mut String, grids: &[GridResults], unit: &str) {
     if grids.is_empty() {
         return;
     }
+    let w = grid_width(grids);
     let _ = writeln!(
         t,
-        "{:<32} {:>11} {:>10} {:>10} {:>10} {:>6} {:>6}",
-        "grid", "points", "Eavg", "Emin", "Emax", "U0", "Ud"
+        "{} {:>11} {:>10} {:>10} {:>10} {:>6} {:>6}",
+        pad("grid", w),
+        "points",
+        "Eavg",
+        "Emin",
+        "Emax",
+        "U0",
+        "Ud"
     );
     for g in grids {
         let s = &g.stats;
         let _ = writeln!(
             t,
-            "{:<32} {:>11} {:>10} {:>10} {:>10} {:>6} {:>6}",
-            printable(&g.name),
+            "{} {:>11} {:>10} {:>10} {:>10} {:>6} {:>6}",
+            pad(&printable(&g.name), w),
             format!("{}×{}", g.points[0], g.points[1]),
             f1(s.mean),
             f1(s.min),
@@ -81,16 +97,16 @@ fn grids(t: &mut String, grids: &[GridResults], unit: &str) {
         if let Some(df) = &g.daylight_factor {
             let _ = writeln!(
                 t,
-                "{:<32} {:>11} daylight factor DFavg {:.2} %, DFmin {:.2} %, DFmax {:.2} % (of {:.0} {unit} unobstructed)",
+                "{:<w$} {:>11} daylight factor DFavg {:.2} %, DFmin {:.2} %, DFmax {:.2} % (of {:.0} {unit} unobstructed)",
                 "", "", df.mean_percent, df.min_percent, df.max_percent, df.reference,
             );
         }
-        super::summary_design::grid_kind(t, g, unit);
+        super::summary_design::grid_kind(t, g, unit, w);
         let mask = g.excluded_mask();
         if let (Some(d), Some(i)) = (&g.direct, &g.indirect) {
             let _ = writeln!(
                 t,
-                "{:<32} {:>11} {:>10} (direct) + {} (indirect)",
+                "{:<w$} {:>11} {:>10} (direct) + {} (indirect)",
                 "",
                 "",
                 f1(mean(&kept(d, &mask))),
@@ -100,7 +116,7 @@ fn grids(t: &mut String, grids: &[GridResults], unit: &str) {
         if g.excluded > 0 {
             let _ = writeln!(
                 t,
-                "{:<32} {:>11} ({} of {} points excluded: off the floor / inside solids)",
+                "{:<w$} {:>11} ({} of {} points excluded: off the floor / inside solids)",
                 "",
                 "",
                 g.excluded,

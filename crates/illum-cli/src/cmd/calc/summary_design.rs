@@ -7,12 +7,12 @@ use illum::units::format_fixed;
 use std::fmt::Write;
 
 /// "(cylindrical illuminance; Eh 412.0 lx, modelling ratio Ez/Eh 0.48)" under a grid of
-/// another kind than planar.
-pub fn grid_kind(t: &mut String, g: &GridResults, unit: &str) {
+/// another kind than planar, after `w` columns (the grids' name column).
+pub fn grid_kind(t: &mut String, g: &GridResults, unit: &str, w: usize) {
     let Some(k) = &g.receiver else {
         return;
     };
-    let _ = write!(t, "{:<32} {:>11} ({} illuminance", "", "", k.name());
+    let _ = write!(t, "{:<w$} {:>11} ({} illuminance", "", "", k.name());
     if let (Some(h), Some(m)) = (g.horizontal_mean, g.modelling_ratio) {
         let _ = write!(
             t,

@@ -373,6 +373,45 @@ fn overlay(
     }
 }
 
+/// The least margin, px, between a plan's title and the picture's sides.
+const TITLE_MARGIN: f64 = 12.0;
+
+/// The title's font size, px: [`TITLE_PX`], or smaller for a title that would not fit in
+/// `width` px with [`TITLE_MARGIN`] each side (a long grid name: the title was clipped at
+/// both ends), measured as the renderer lays it out; at least 6 px.
+fn title_px(title: &str, width: f64) -> f64 {
+    let room = width - 2.0 * TITLE_MARGIN;
+    match crate::bold_text_width(title, TITLE_PX) {
+        Some(w) if w > room => (TITLE_PX * room / w).max(6.0),
+        _ => TITLE_PX,
+    }
+}
+
+/// The legend's words for the lights drawn on a plan, only the kinds it has (as
+/// [`overlay`] draws them): "lights: outlines of luminous areas, thick lines: linear
+/// lights, ⊕ point-like"; empty without markers.
+fn lights_legend(markers: &[PlanMarker]) -> String {
+    let linear = markers.iter().any(|m| m.line.len() >= 2);
+    let area = markers
+        .iter()
+        .any(|m| m.line.len() < 2 && m.outline.len() >= 3);
+    let point = markers
+        .iter()
+        .any(|m| m.line.len() < 2 && m.outline.len() < 3);
+    let parts: Vec<&str> = [
+        (area, "outlines of luminous areas"),
+        (linear, "thick lines: linear lights"),
+        (point, "⊕ point-like"),
+    ]
+    .into_iter()
+    .filter_map(|(drawn, words)| drawn.then_some(words))
+    .collect();
+    match parts.is_empty() {
+        true => String::new(),
+        false => format!("lights: {}", parts.join(", ")),
+    }
+}
+
 /// The plot area's ground: white, the grid's rectangle framed when the view is larger.
 fn plot_ground(svg: &mut Svg, f: &Field, l: &Layout, fill: &str) {
     svg.rect(l.left, l.top, l.plot_w, l.plot_h, "#ffffff", None, 0.0);
@@ -412,7 +451,13 @@ pub fn isolux_svg(
     let width = 900.0;
     let l = plan_layout(f, width);
     let mut svg = Svg::new(width, l.height);
-    svg.bold_text(width / 2.0, 30.0, title, TITLE_PX, Anchor::Middle);
+    svg.bold_text(
+        width / 2.0,
+        30.0,
+        title,
+        title_px(title, width),
+        Anchor::Middle,
+    );
     plot_ground(&mut svg, f, &l, "#fafafa");
     plan_axes(&mut svg, f, &l);
     let levels = f.levels();
@@ -453,10 +498,9 @@ pub fn isolux_svg(
     } else {
         "; grey outlines: surfaces"
     };
-    let lights = if markers.is_empty() {
-        ""
-    } else {
-        "; lights: outlines of luminous areas, ⊕ point-like"
+    let lights = match lights_legend(markers) {
+        l if l.is_empty() => l,
+        l => format!("; {l}"),
     };
     let lines = [
         format!("isolines in {unit}{lights}{surfaces}"),
@@ -675,7 +719,13 @@ fn false_colour_with(
         }
     }
     let png = encode_rgb_png(f.n1 as u32, f.n2 as u32, &rgb)?;
-    svg.bold_text(width / 2.0, 30.0, title, TITLE_PX, Anchor::Middle);
+    svg.bold_text(
+        width / 2.0,
+        30.0,
+        title,
+        title_px(title, width),
+        Anchor::Middle,
+    );
     plot_ground(&mut svg, f, &l, "#ffffff");
     let (gw, gh) = (f.len1 * l.scale, f.len2 * l.scale);
     svg.png_image(l.x(0.0), l.y(f.len2), gw, gh, &png);
@@ -708,11 +758,7 @@ fn false_colour_with(
     } else {
         "white outlines: surfaces; "
     };
-    let lights = if markers.is_empty() {
-        ""
-    } else {
-        "lights: outlines of luminous areas, ⊕ point-like"
-    };
+    let lights = lights_legend(markers);
     let mut lines = vec![
         format!("{surfaces}{lights}")
             .trim_end_matches("; ")
@@ -896,6 +942,61 @@ mod tests {
             // The first tick is the corner's scene coordinate.
             assert!(svg.contains(">0.5</text>"));
         }
+    }
+
+    /// A title too long for the picture (a 43-character grid name before the ASE map's
+    /// words) is set smaller so that it fits, measured as rendered; a short one keeps 17 px.
+    #[test]
+    fn a_long_title_is_set_smaller_to_fit() {
+        let v: Vec<f64> = (0..16).map(|k| k as f64).collect();
+        let f = Field::new(4, 4, 2.0, 2.0, &v);
+        let long = "ground floor open plan workplane, east wing — hours of direct sun above 1000 lx (ASE: > 250 h), mean 123.4 h";
+        for svg in [
+            isolux_svg(&f, long, "lx", &[], &[]).unwrap(),
+            false_colour_svg(&f, long, "h", &[], &[]).unwrap(),
+        ] {
+            let px = title_px(long, 900.0);
+            assert!(px < TITLE_PX, "{px}");
+            let bold = svg.find("\" font-weight=\"bold\"").expect("the title");
+            let size: f64 = svg[..bold].rsplit('"').next().unwrap().parse().unwrap();
+            assert!((size - px).abs() < 0.01, "{size} vs {px}");
+            let w = crate::bold_text_width(long, px).unwrap();
+            assert!(
+                w <= 900.0 - 2.0 * TITLE_MARGIN + 1.0,
+                "{w} px wide at {px} px"
+            );
+        }
+        assert_eq!(
+            title_px("workplane — daylight autonomy DA300, mean 49.9 %", 900.0),
+            TITLE_PX
+        );
+    }
+
+    /// The legend names only the kinds of light drawn: a map with one luminous area (a
+    /// luminaire's opening) has no "⊕ point-like" (it had, on every map with a light).
+    #[test]
+    fn the_legend_lists_only_the_lights_drawn() {
+        let v: Vec<f64> = (0..16).map(|k| k as f64).collect();
+        let f = Field::new(4, 4, 2.0, 2.0, &v);
+        let marker = |outline: Vec<(f64, f64)>| PlanMarker {
+            u: 1.0,
+            v: 1.0,
+            label: "L".into(),
+            line: vec![],
+            outline,
+        };
+        let area = [marker(vec![(0.5, 0.5), (1.5, 0.5), (1.5, 1.5), (0.5, 1.5)])];
+        for svg in [
+            isolux_svg(&f, "t", "lx", &area, &[]).unwrap(),
+            false_colour_svg(&f, "t", "lx", &area, &[]).unwrap(),
+        ] {
+            assert!(svg.contains("lights: outlines of luminous areas"), "area");
+            assert!(!svg.contains("point-like"), "no point-like light drawn");
+        }
+        let point = [marker(vec![])];
+        let svg = isolux_svg(&f, "t", "lx", &point, &[]).unwrap();
+        assert!(svg.contains("lights: ⊕ point-like"), "point");
+        assert!(!svg.contains("luminous areas"), "no area drawn");
     }
 
     /// A masked corner (an L-shaped room's missing part, here at 1000) sets neither the

@@ -106,13 +106,29 @@ static FONTS: LazyLock<Arc<resvg::usvg::fontdb::Database>> = LazyLock::new(|| {
     Arc::new(db)
 });
 
-/// Rasterises an SVG document to PNG bytes at `scale` × its nominal size.
-pub fn svg_to_png(svg: &str, scale: f32) -> Result<Vec<u8>, PlotError> {
-    let opt = resvg::usvg::Options {
+/// The renderer's options: the bundled DejaVu Sans fonts.
+fn render_options() -> resvg::usvg::Options<'static> {
+    resvg::usvg::Options {
         font_family: "DejaVu Sans".into(),
         fontdb: FONTS.clone(),
         ..Default::default()
-    };
+    }
+}
+
+/// The width, px, of `text` in bold DejaVu Sans at `size` px as the renderer lays it out
+/// (the bounding box of its glyphs), or `None` when nothing is drawn (an empty text).
+pub(crate) fn bold_text_width(text: &str, size: f64) -> Option<f64> {
+    let svg = format!(
+        r#"<svg xmlns="http://www.w3.org/2000/svg" width="1000000" height="100"><text x="0" y="50" font-family="DejaVu Sans, sans-serif" font-size="{size}" font-weight="bold">{}</text></svg>"#,
+        svg::escape(text)
+    );
+    let tree = resvg::usvg::Tree::from_str(&svg, &render_options()).ok()?;
+    tree.root().abs_bounding_box().map(|r| f64::from(r.width()))
+}
+
+/// Rasterises an SVG document to PNG bytes at `scale` × its nominal size.
+pub fn svg_to_png(svg: &str, scale: f32) -> Result<Vec<u8>, PlotError> {
+    let opt = render_options();
     let tree =
         resvg::usvg::Tree::from_str(svg, &opt).map_err(|e| PlotError::Render(e.to_string()))?;
     let size = tree.size();

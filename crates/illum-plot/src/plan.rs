@@ -110,11 +110,7 @@ impl Plan {
             }
         }
         svg.raw("</g>");
-        let legend = [
-            "grey: surfaces; black: rooms' walls; blue: openings (white line: glazed); blue dashed: grids",
-            "orange: task and anti-panic areas (dashed: 0.5 m surroundings, 3 m backgrounds); green: escape routes",
-            "red: luminous areas, ⊕ point-like lights",
-        ];
+        let legend = self.legend();
         for (k, t) in legend.iter().enumerate() {
             svg.text(
                 left,
@@ -126,6 +122,42 @@ impl Plan {
             );
         }
         Ok(svg.finish())
+    }
+}
+
+impl Plan {
+    /// The legend's lines, naming only the kinds of item the plan draws (it listed every
+    /// kind, rooms and escape routes on a plan without any).
+    fn legend(&self) -> Vec<String> {
+        let has = |k: PlanKind| self.items.iter().any(|i| i.kind == k);
+        let linear = |i: &PlanItem| i.kind == PlanKind::Luminaire && i.points.len() >= 2;
+        let point = |i: &PlanItem| i.kind == PlanKind::Luminaire && i.points.len() < 2;
+        let lines = [
+            vec![
+                (has(PlanKind::Surface), "grey: surfaces"),
+                (has(PlanKind::Room), "black: rooms' walls"),
+                (has(PlanKind::Opening), "blue: openings (white line: glazed)"),
+                (has(PlanKind::Grid), "blue dashed: grids"),
+            ],
+            vec![
+                (has(PlanKind::Task) && has(PlanKind::TaskBand), "orange: task and anti-panic areas (dashed: 0.5 m surroundings, 3 m backgrounds)"),
+                (has(PlanKind::Task) && !has(PlanKind::TaskBand), "orange: task and anti-panic areas"),
+                (has(PlanKind::Route), "green: escape routes"),
+            ],
+            vec![
+                (has(PlanKind::LuminousArea), "red: luminous areas"),
+                (self.items.iter().any(linear), "red lines: linear lights"),
+                (self.items.iter().any(point), "⊕ point-like lights"),
+            ],
+        ];
+        lines
+            .iter()
+            .map(|l| {
+                let parts: Vec<&str> = l.iter().filter(|(d, _)| *d).map(|(_, w)| *w).collect();
+                parts.join("; ")
+            })
+            .filter(|l| !l.is_empty())
+            .collect()
     }
 }
 
@@ -287,6 +319,39 @@ mod tests {
             kind,
             label: label.into(),
             points: points.to_vec(),
+        }
+    }
+
+    /// The legend names only what the plan draws: no rooms, openings, task areas, escape
+    /// routes or luminous areas on a plan of a floor, a grid and two luminaires.
+    #[test]
+    fn the_legend_names_only_what_is_drawn() {
+        let plan = Plan {
+            title: "t".into(),
+            items: vec![
+                item(
+                    PlanKind::Surface,
+                    "floor",
+                    &[(0.0, 0.0), (6.0, 0.0), (6.0, 4.0)],
+                ),
+                item(PlanKind::Grid, "wp", &[(0.0, 0.0), (6.0, 0.0), (6.0, 4.0)]),
+                item(PlanKind::Luminaire, "DL1", &[(1.0, 1.0)]),
+            ],
+        };
+        let svg = plan.to_svg(800.0).unwrap();
+        assert!(
+            svg.contains(">grey: surfaces; blue dashed: grids</text>"),
+            "{svg}"
+        );
+        assert!(svg.contains(">⊕ point-like lights</text>"), "{svg}");
+        for absent in [
+            "rooms' walls",
+            "openings",
+            "task",
+            "escape routes",
+            "luminous areas",
+        ] {
+            assert!(!svg.contains(absent), "{absent}");
         }
     }
 

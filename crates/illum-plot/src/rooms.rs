@@ -183,11 +183,14 @@ pub(crate) fn legend(rooms: &[PlanRoom], tasks: &[PlanTask]) -> String {
         parts.push(format!("\nglazing (surfaces with tau): {how}"));
     }
     if !tasks.is_empty() {
-        let bands = tasks.iter().any(|t| !t.surrounding.is_empty());
-        parts.push(if bands {
-            "pink: task areas (solid), their 0.5 m surroundings (dashed) and 3 m backgrounds (dotted)".into()
-        } else {
-            "pink: task areas".into()
+        let near = tasks.iter().any(|t| !t.surrounding.is_empty());
+        let far = tasks.iter().any(|t| !t.background.is_empty());
+        // Only the bands drawn are named.
+        parts.push(match (near, far) {
+            (true, true) => "pink: task areas (solid), their 0.5 m surroundings (dashed) and 3 m backgrounds (dotted)".into(),
+            (true, false) => "pink: task areas (solid) and their 0.5 m surroundings (dashed)".into(),
+            (false, true) => "pink: task areas (solid) and their 3 m backgrounds (dotted)".into(),
+            (false, false) => "pink: task areas".into(),
         });
     }
     parts.join("; ").replace("; \n", "\n")
@@ -231,5 +234,26 @@ mod tests {
             assert!((a - b).abs() < 1e-12, "{v:?}");
         }
         assert_eq!(view(&[], 5.5, 3.5), [0.0, 0.0, 5.5, 3.5]);
+    }
+
+    /// The legend names only the task bands drawn: a task with a surrounding and no
+    /// background (cut off by the view) has no "3 m backgrounds" (it had).
+    #[test]
+    fn the_legend_names_only_the_task_bands_drawn() {
+        let square = |a: f64| vec![(-a, -a), (a, -a), (a, a), (-a, a)];
+        let task = |background: Vec<(f64, f64)>| PlanTask {
+            label: "desk".into(),
+            area: square(0.5),
+            surrounding: square(1.0),
+            background,
+        };
+        let t = legend(&[], &[task(vec![])]);
+        assert!(
+            t.contains("pink: task areas (solid) and their 0.5 m surroundings (dashed)"),
+            "{t}"
+        );
+        assert!(!t.contains("backgrounds"), "{t}");
+        let t = legend(&[], &[task(square(4.0))]);
+        assert!(t.contains("and 3 m backgrounds (dotted)"), "{t}");
     }
 }

@@ -93,10 +93,15 @@ fn a_partial_year_is_marked_in_the_summary_csv_and_maps() {
     assert!(svg.contains(partial), "caption");
     // The title says the period, and no ASE limit that 60 occupied hours cannot reach.
     assert!(
-        svg.contains(">workplane — hours of direct sun above 1000 lx over 144 hours (6 days), mean "),
+        svg.contains(
+            ">workplane — hours of direct sun above 1000 lx over 144 hours (6 days), mean "
+        ),
         "ASE title"
     );
-    assert!(!svg.contains("(ASE: &gt; 250 h)"), "no unreachable ASE limit in the title");
+    assert!(
+        !svg.contains("(ASE: &gt; 250 h)"),
+        "no unreachable ASE limit in the title"
+    );
     assert!(
         svg.contains(">colour scale fixed at 0–60 h (the occupied hours of the weather file, a partial year)</text>"),
         "scale note"

@@ -745,7 +745,15 @@ fn out_names_another_runs_files_left_in_the_directory() {
         p
     };
     let out = d.join("out");
-    let run = |grid: &str| illum(&["calc", scene(grid).to_str().unwrap(), "--out", out.to_str().unwrap(), "--quiet"]);
+    let run = |grid: &str| {
+        illum(&[
+            "calc",
+            scene(grid).to_str().unwrap(),
+            "--out",
+            out.to_str().unwrap(),
+            "--quiet",
+        ])
+    };
     let o = run("left");
     assert!(o.status.success(), "{}", stderr(&o));
     assert!(!stderr(&o).contains("earlier run"), "{}", stderr(&o));

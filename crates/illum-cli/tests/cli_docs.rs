@@ -62,7 +62,13 @@ fn fields<'a>(v: &'a Value, key: &str, out: &mut Vec<&'a Value>) {
 
 #[test]
 fn the_calc_json_example_is_the_office_run() {
-    let o = illum(&["calc", &repo("examples/office.toml"), "--json", "-", "--quiet"]);
+    let o = illum(&[
+        "calc",
+        &repo("examples/office.toml"),
+        "--json",
+        "-",
+        "--quiet",
+    ]);
     assert!(o.status.success());
     let run = json(&o);
     let text = example();
@@ -71,7 +77,12 @@ fn the_calc_json_example_is_the_office_run() {
         .filter_map(|l| l.strip_prefix("  \"")?.split('"').next())
         .collect();
     top.sort_unstable();
-    let keys: Vec<&str> = run.as_object().unwrap().keys().map(String::as_str).collect();
+    let keys: Vec<&str> = run
+        .as_object()
+        .unwrap()
+        .keys()
+        .map(String::as_str)
+        .collect();
     assert_eq!(top, keys, "the example's top-level keys (sorted)");
     let quoted = quoted_numbers(&text);
     assert!(quoted.len() >= 30, "{quoted:?}");

@@ -92,7 +92,10 @@ fn map_title(
     match suffix {
         "da" => format!("{what} DA{}", fixed(o.da_threshold_lx, 0)),
         "ase" => {
-            let mut t = format!("hours of direct sun above {} {unit}", fixed(o.ase_threshold_lx, 0));
+            let mut t = format!(
+                "hours of direct sun above {} {unit}",
+                fixed(o.ase_threshold_lx, 0)
+            );
             if !partial_year(hours).is_empty() {
                 t = format!("{t} over {}", illum::annual::covered(hours));
             }

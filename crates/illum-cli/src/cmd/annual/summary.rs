@@ -536,9 +536,15 @@ mod tests {
         let mut r = result("Golden", 8760, 0.0, Vec::new());
         let line = |r: &AnnualResults| {
             let t = summary(r, &[]);
-            t.lines().find(|l| l.starts_with("sky: ")).expect("settings").to_string()
+            t.lines()
+                .find(|l| l.starts_with("sky: "))
+                .expect("settings")
+                .to_string()
         };
-        assert_eq!(line(&r), "sky: 1 nodes (6° grid), interreflection: 1 patches × 1 nodes");
+        assert_eq!(
+            line(&r),
+            "sky: 1 nodes (6° grid), interreflection: 1 patches × 1 nodes"
+        );
         r.options.patch_direct_points = 3;
         assert_eq!(
             line(&r),

@@ -331,7 +331,9 @@ pub fn out_file_names(scene: &Scene, surfaces: bool) -> Vec<String> {
 pub fn is_set_file(dir: &Path, name: &str) -> bool {
     let map = name.ends_with("_isolux.svg")
         || name.ends_with("_false_colour.png")
-        || super::spectral::MAPS.iter().any(|m| name.ends_with(&format!("_{m}")));
+        || super::spectral::MAPS
+            .iter()
+            .any(|m| name.ends_with(&format!("_{m}")));
     map || name
         .strip_suffix(".csv")
         .is_some_and(|stem| dir.join(format!("{stem}_isolux.svg")).is_file())

@@ -1,11 +1,11 @@
 //! The human-readable summary of a calculation, formatted from its results alone.
 
+use crate::cmd::annual::summary::pad;
 use illum::calc::{kept, GridResults, Interreflection, PointResult, Results, Shadows};
 use illum::compliance::CheckResult;
 use illum::io::printable;
 use illum::scene::Scene;
 use illum::units::format_fixed;
-use crate::cmd::annual::summary::pad;
 use std::fmt::Write;
 use unicode_width::UnicodeWidthStr;
 

@@ -2,6 +2,7 @@
 //! ground outside (the visible lower hemisphere, by the mirror image of the scene), and the
 //! direct sun of the nodes of a grid on a receiver (for the patches' interreflected sun).
 
+use super::options::PatchPoints;
 use super::sky_grid::SkyGrid;
 use crate::shadow::{open_face, CubeFace, Occluders, SkyPiece, VisibleSky};
 use glam::DVec3;
@@ -150,6 +151,62 @@ pub(super) fn patch_points(v: &[DVec3; 3], points: usize) -> Vec<DVec3> {
     } else {
         vec![(v[0] + v[1] + v[2]) / 3.0]
     }
+}
+
+/// The adaptive rule's tolerance: a patch takes the Gauss points where the centroid's and
+/// the Gauss points' mean projected solid angle of the outside differ by more than this
+/// fraction of the larger ([`PatchPoints::Adaptive`]).
+pub const PATCH_RULES_TOLERANCE: f64 = 0.01;
+
+/// The projected solid angle (sr) of the outside, sky and ground, that a receiver at `p`
+/// (normal `n`) sees past `occ`, panes' transmittance left out; `None` where the view is too
+/// fragmented to cut exactly.
+fn outside_view(occ: &Occluders, p: DVec3, n: DVec3, max_pieces: usize) -> Option<f64> {
+    let sky = occ.visible_sky(p, n, max_pieces)?.projected_solid_angle(n);
+    let nm = DVec3::new(n.x, n.y, -n.z); // the ground's pieces are the mirror image's sky
+    let ground = occ
+        .visible_ground(p, n, max_pieces)?
+        .projected_solid_angle(nm);
+    Some(sky + ground)
+}
+
+/// Whether the adaptive rule takes the Gauss points on the patch of vertices `v` (normal
+/// `n`): its view of the outside at the centroid and the Gauss points' mean differ by more
+/// than [`PATCH_RULES_TOLERANCE`] of the larger. An unobstructed patch sees the same outside
+/// everywhere (the centroid); a view too fragmented to cut at some point keeps the centroid
+/// (whose own cut decides the error).
+fn varies_over(occ: Option<&Occluders>, v: &[DVec3; 3], n: DVec3, max_pieces: usize) -> bool {
+    let Some(occ) = occ else { return false };
+    let view = |x: DVec3| outside_view(occ, x, n, max_pieces);
+    let Some(c) = view(patch_points(v, 1)[0]) else {
+        return false;
+    };
+    let mut sum = 0.0;
+    for x in patch_points(v, 3) {
+        match view(x) {
+            Some(u) => sum += u,
+            None => return false,
+        }
+    }
+    let g = sum / 3.0;
+    (g - c).abs() > PATCH_RULES_TOLERANCE * c.max(g)
+}
+
+/// The points of the patch of vertices `v` (normal `n`) at which `rule` takes its direct
+/// light.
+pub(super) fn rule_points(
+    occ: Option<&Occluders>,
+    v: &[DVec3; 3],
+    n: DVec3,
+    rule: PatchPoints,
+    max_pieces: usize,
+) -> Vec<DVec3> {
+    let gauss = match rule {
+        PatchPoints::Centroid => false,
+        PatchPoints::Gauss => true,
+        PatchPoints::Adaptive => varies_over(occ, v, n, max_pieces),
+    };
+    patch_points(v, if gauss { 3 } else { 1 })
 }
 
 /// A patch's direct coefficients, the mean over `points` (of [`patch_points`]) of the
@@ -404,5 +461,23 @@ mod tests {
         }
         assert!((mean(&one, &|p| p.x) - 1.0 / 3.0).abs() < 1e-15);
         assert!((mean(&one, &|p| p.x * p.x) - 1.0 / 9.0).abs() < 1e-15);
+    }
+
+    /// `patch_direct_points = 1` is the rule before the adaptive default, bit for bit: the
+    /// centroid (v₀ + v₁ + v₂) / 3 alone, whatever the patch sees; 3 the Gauss points; and
+    /// the adaptive rule keeps the centroid where nothing obstructs the view (the outside
+    /// then looks the same from every point).
+    #[test]
+    fn the_rules_points() {
+        let v = [
+            DVec3::new(0.3, 0.1, 0.0),
+            DVec3::new(1.7, 0.2, 0.0),
+            DVec3::new(0.4, 2.9, 0.0),
+        ];
+        let c = (v[0] + v[1] + v[2]) / 3.0;
+        let at = |rule| rule_points(None, &v, DVec3::Z, rule, 100);
+        assert_eq!(at(PatchPoints::Centroid), vec![c]);
+        assert_eq!(at(PatchPoints::Gauss), patch_points(&v, 3));
+        assert_eq!(at(PatchPoints::Adaptive), vec![c]);
     }
 }

@@ -1,7 +1,7 @@
 //! The annual engine: [`prepare`] (hourly skies, interreflection solutions per basis
 //! function) and [`AnnualPrepared::illuminance`] (per sensor: coefficients, then every hour).
 
-use super::coefficients::{patch_direct, patch_points, sky_and_ground, Fragmented, SunNodes};
+use super::coefficients::{patch_direct, rule_points, sky_and_ground, Fragmented, SunNodes};
 use super::hours::{hours, Hour, Layout, LitHour};
 use super::options::AnnualOptions;
 use super::product::Block;
@@ -342,7 +342,8 @@ impl AnnualPrepared {
                     progress.tick(1);
                     return Ok(row); // a pane reflects only the other patches' light
                 }
-                let pts = patch_points(&p.v, self.options.patch_direct_points);
+                let rule = self.options.patch_direct_points;
+                let pts = rule_points(occ, &p.v, p.normal, rule, self.max_pieces);
                 let mut sun = vec![0.0; sun_dirs.len()];
                 let (grid, out) = (&l.indirect, &mut row[..=ki]);
                 patch_direct(

@@ -61,7 +61,7 @@ pub use metrics::{
     En17037Level, GridMetrics, HourlyMatrix, MetricsError, Options, SensorMetrics, UdiPercent,
 };
 pub use options::SKY_RINGS_COSTLY;
-pub use options::{AnnualOptions, EfficacySource, Shading, SUN_RINGS_COSTLY};
+pub use options::{AnnualOptions, EfficacySource, PatchPoints, Shading, SUN_RINGS_COSTLY};
 pub use results::{
     ase_unreachable, dark_grid_warning, en17037_not_assessed, excluded_warnings,
     partial_year_warning, YEAR_HOURS,

@@ -67,16 +67,50 @@ pub struct AnnualOptions {
     pub indirect_sun: Option<SkyGrid>,
     /// Photometric values from Perez 1990 or from the file's illuminance fields.
     pub efficacy: EfficacySource,
-    /// Points per interreflection patch at which its direct light (sky, ground, sun nodes)
-    /// is taken: 1 (the default: the centroid) or 3 (the triangle's degree-2 Gauss rule,
-    /// exact for a direct light that varies quadratically over the patch; about three times
-    /// the patches' direct-light work: `patch_direct_points`, docs/benchmarks.md).
-    #[serde(skip_serializing_if = "is_one")]
-    pub patch_direct_points: usize,
+    /// Where each interreflection patch's direct light (sky, ground, sun nodes) is taken:
+    /// `patch_direct_points` (docs/scene.md).
+    #[serde(skip_serializing_if = "PatchPoints::is_centroid")]
+    pub patch_direct_points: PatchPoints,
 }
 
-fn is_one(n: &usize) -> bool {
-    *n == 1
+/// The points of an interreflection patch (a triangle) at which its direct light is taken,
+/// each of weight 1/count (`[annual] patch_direct_points`).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum PatchPoints {
+    /// The centroid on every patch (`patch_direct_points = 1`, the default; not written in
+    /// results.json, which is then byte for byte as before the other rules existed).
+    Centroid,
+    /// The triangle's degree-2 Gauss rule on every patch (`patch_direct_points = 3`):
+    /// exact for a direct light that varies quadratically over the patch; about three times
+    /// the patches' direct-light work.
+    Gauss,
+    /// `patch_direct_points = "adaptive"`: the Gauss points on the patches
+    /// where the two rules differ, the centroid elsewhere. The indicator is the projected
+    /// solid angle of the outside (sky and ground) that the patch sees past the room,
+    /// panes' transmittance left out (exact, Lambert's formula): where the centroid's value
+    /// and the Gauss points' mean differ by more than 1 % of the larger, the patch's direct light
+    /// varies faster than linearly over it (a patch next to an opening, or large against its
+    /// distance to one) and the Gauss points are taken. Not the default: on the bench room
+    /// it costs about +20 % CPU and, at each program's own efficacies, puts 3 of 96 sensors
+    /// beyond 2 % of the reference (docs/benchmarks.md, the annual accuracy lines).
+    Adaptive,
+}
+
+impl PatchPoints {
+    fn is_centroid(&self) -> bool {
+        *self == PatchPoints::Centroid
+    }
+}
+
+/// Written as in the scene: 1, 3 or "adaptive".
+impl serde::Serialize for PatchPoints {
+    fn serialize<S: serde::Serializer>(&self, s: S) -> Result<S::Ok, S::Error> {
+        match self {
+            PatchPoints::Centroid => s.serialize_u64(1),
+            PatchPoints::Gauss => s.serialize_u64(3),
+            PatchPoints::Adaptive => s.serialize_str("adaptive"),
+        }
+    }
 }
 
 impl Default for AnnualOptions {
@@ -91,7 +125,7 @@ impl Default for AnnualOptions {
             indirect_sky: SkyGrid::new(10),
             indirect_sun: None,
             efficacy: EfficacySource::Perez1990,
-            patch_direct_points: 1,
+            patch_direct_points: PatchPoints::Centroid,
         }
     }
 }

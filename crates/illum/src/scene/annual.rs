@@ -2,7 +2,8 @@
 
 use super::value::Table;
 use super::{SceneError, SceneKey};
-use crate::annual::{AnnualOptions, EfficacySource, Shading, SkyGrid};
+use crate::annual::{AnnualOptions, EfficacySource, PatchPoints, Shading, SkyGrid};
+use toml::de::DeValue;
 
 /// The keys of `[annual]`.
 pub const ANNUAL_KEYS: [SceneKey; 15] = [
@@ -89,7 +90,7 @@ pub const ANNUAL_KEYS: [SceneKey; 15] = [
         "patch_direct_points",
         "",
         "1",
-        "points per interreflection patch for its direct light: 1 (the centroid) or 3 (Gauss points, exact for a quadratic variation; more CPU)",
+        "points per interreflection patch for its direct light: 1 (the centroid), 3 (Gauss points, exact for a quadratic variation; more CPU) or \"adaptive\" (the Gauss points where the patch's view of the outside varies faster than linearly)",
     ),
 ];
 
@@ -228,16 +229,29 @@ pub(super) fn parse_annual(
             ))
         }
     };
-    o.patch_direct_points = match tb.int_opt("patch_direct_points")? {
-        None => 1,
-        Some(n @ (1 | 3)) => n as usize,
-        Some(n) => {
-            return Err(tb.err_at(
-                tb.line_of_key("patch_direct_points"),
-                "patch_direct_points",
-                format!("must be 1 or 3, found {n}"),
-            ))
-        }
-    };
+    o.patch_direct_points = patch_points(tb)?;
     Ok(o)
+}
+
+/// `patch_direct_points`: 1 (the default), 3 or "adaptive".
+fn patch_points(tb: &Table) -> Result<PatchPoints, SceneError> {
+    let key = "patch_direct_points";
+    let found = match tb.raw(key) {
+        None => return Ok(PatchPoints::Centroid),
+        Some((DeValue::String(s), _)) if s.as_ref() == "adaptive" => {
+            return Ok(PatchPoints::Adaptive)
+        }
+        Some((DeValue::String(s), _)) => format!("'{s}'"),
+        Some(_) => match tb.int_opt(key)? {
+            None => return Ok(PatchPoints::Centroid),
+            Some(1) => return Ok(PatchPoints::Centroid),
+            Some(3) => return Ok(PatchPoints::Gauss),
+            Some(n) => n.to_string(),
+        },
+    };
+    Err(tb.err_at(
+        tb.line_of_key(key),
+        key,
+        format!("must be 1, 3 or \"adaptive\", found {found}"),
+    ))
 }

@@ -463,10 +463,10 @@ mod tests {
         assert!((mean(&one, &|p| p.x * p.x) - 1.0 / 9.0).abs() < 1e-15);
     }
 
-    /// `patch_direct_points = 1` is the rule before the adaptive default, bit for bit: the
-    /// centroid (v₀ + v₁ + v₂) / 3 alone, whatever the patch sees; 3 the Gauss points; and
-    /// the adaptive rule keeps the centroid where nothing obstructs the view (the outside
-    /// then looks the same from every point).
+    /// `patch_direct_points = 1` (the default) is the centroid rule as it was before the
+    /// other rules, bit for bit: (v₀ + v₁ + v₂) / 3 alone, whatever the patch sees; 3 the
+    /// Gauss points; and the adaptive rule keeps the centroid where nothing obstructs the
+    /// view (the outside then looks the same from every point).
     #[test]
     fn the_rules_points() {
         let v = [

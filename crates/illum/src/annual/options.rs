@@ -91,7 +91,7 @@ pub enum PatchPoints {
     /// and the Gauss points' mean differ by more than 1 % of the larger, the patch's direct light
     /// varies faster than linearly over it (a patch next to an opening, or large against its
     /// distance to one) and the Gauss points are taken. Not the default: on the bench room
-    /// it costs about +20 % CPU and, at each program's own efficacies, puts 3 of 96 sensors
+    /// it costs about +23 % CPU and, at each program's own efficacies, puts 3 of 96 sensors
     /// beyond 2 % of the reference (docs/benchmarks.md, the annual accuracy lines).
     Adaptive,
 }

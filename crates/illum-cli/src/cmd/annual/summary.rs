@@ -1,6 +1,8 @@
 //! The human-readable summary of an annual run, formatted from its results alone.
 
-use illum::annual::{AnnualResults, En17037Check, En17037Level, GridResults, YEAR_HOURS};
+use illum::annual::{
+    AnnualResults, En17037Check, En17037Level, GridResults, PatchPoints, YEAR_HOURS,
+};
 use illum::io::printable;
 use std::fmt::Write;
 use unicode_width::{UnicodeWidthChar, UnicodeWidthStr};
@@ -42,11 +44,16 @@ fn period(hours: usize) -> String {
 }
 
 /// The settings line's mark of `[annual] patch_direct_points` other than the default 1:
-/// ", each patch's direct light at 3 points" (empty for 1).
-fn patch_points(n: usize) -> String {
-    match n {
-        1 => String::new(),
-        n => format!(", each patch's direct light at {n} points"),
+/// ", each patch's direct light at 3 points" or ", … at 3 points where its view of the
+/// outside varies" (empty for the centroid).
+fn patch_points(rule: PatchPoints) -> String {
+    match rule {
+        PatchPoints::Centroid => String::new(),
+        PatchPoints::Gauss => ", each patch's direct light at 3 points".to_string(),
+        PatchPoints::Adaptive => {
+            ", each patch's direct light at 3 points where its view of the outside varies"
+                .to_string()
+        }
     }
 }
 
@@ -300,7 +307,7 @@ mod tests {
     use super::{fixed, signed_angle, summary};
     use illum::annual::{
         AnnualOptions, AnnualResults, Discretisation, En17037Check, GridMetrics, GridResults,
-        Options, UdiPercent, WeatherSummary,
+        Options, PatchPoints, UdiPercent, WeatherSummary,
     };
 
     /// A result of one grid of 96 sensors with the given ASE and EN 17037 shortfall, over
@@ -545,11 +552,13 @@ mod tests {
             line(&r),
             "sky: 1 nodes (6° grid), interreflection: 1 patches × 1 nodes"
         );
-        r.options.patch_direct_points = 3;
+        r.options.patch_direct_points = PatchPoints::Gauss;
         assert_eq!(
             line(&r),
             "sky: 1 nodes (6° grid), interreflection: 1 patches × 1 nodes, each patch's direct light at 3 points"
         );
+        r.options.patch_direct_points = PatchPoints::Adaptive;
+        assert!(line(&r).ends_with("at 3 points where its view of the outside varies"));
     }
 
     /// Six days of weather: EN 17037 (a year's daylight hours) is "not assessed", with the

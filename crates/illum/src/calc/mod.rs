@@ -176,7 +176,11 @@ pub fn run_prepared(
         let kind = scene.grid_kinds.get(k).copied().unwrap_or_default();
         let c = kinds::grid_components(prepared, g, kind, progress)?;
         count(&mut shadows, c.shadows);
-        let values = c.total();
+        // Without interreflection the direct values are the totals: moved, not copied.
+        let (values, direct, indirect) = match c.indirect {
+            Some(_) => (c.total(), Some(c.direct), c.indirect),
+            None => (c.direct, None, None),
+        };
         if let Some(k) = values.iter().position(|v| !v.is_finite()) {
             return Err(CalcError::NotFinite {
                 grid: g.name.clone(),
@@ -197,15 +201,16 @@ pub fn run_prepared(
         let mask = either(&inside, &off_floor);
         let excluded_points: Vec<usize> = (0..mask.len()).filter(|&i| mask[i]).collect();
         let excluded = excluded_points.len();
-        let stats = Stats::of(&kept(&values, &mask));
+        // Nothing excluded: the statistics of the values themselves (no copy).
+        let stats = if excluded == 0 {
+            Stats::of(&values)
+        } else {
+            Stats::of(&kept(&values, &mask))
+        };
         if let Some(w) = checks::dark_grid_warning(scene, k, g, &stats) {
             warn(w);
         }
         let df = scene.daylight_factor.get(k).copied().unwrap_or(false);
-        let (direct, indirect) = match c.indirect {
-            Some(ind) => (Some(c.direct), Some(ind)),
-            None => (None, None),
-        };
         let horizontal_mean = kinds::horizontal_mean(prepared, g, kind);
         grids.push(GridResults {
             name: g.name.clone(),

@@ -3,6 +3,7 @@
 //! writes the files.
 
 pub(crate) mod files;
+mod json;
 pub(crate) mod progress;
 mod spectral;
 pub(crate) mod summary;
@@ -86,10 +87,10 @@ pub fn run(a: &CalcArgs) -> CliResult {
         calc::run_prepared(&scene, &prepared, &bar).map(|results| (prepared, results))
     });
     bar.finish();
-    let (prepared, results) = computed.map_err(calc_error)?;
+    let (prepared, mut results) = computed.map_err(calc_error)?;
     // The document is formatted only when something writes it (formatting a large grid's
     // values is a noticeable part of a run).
-    // `--json FILE` alone: serialised straight into the file (the same bytes).
+    // `--json FILE` alone: the same bytes, the values formatted in parallel (`json`).
     let streamed = a.out.is_none() && a.json.as_deref().is_some_and(|f| f != "-");
     let json_text = if !streamed && (a.json.is_some() || a.out.is_some()) {
         serde_json::to_string(&results).map_err(|e| CliError::input(e.to_string()))? + "\n"
@@ -102,10 +103,13 @@ pub fn run(a: &CalcArgs) -> CliResult {
     }
     match a.json.as_deref() {
         Some("-") => output::print_str(&json_text)?,
-        Some(f) if streamed => output::write_file_with(Path::new(f), a.force, &inputs, |w| {
-            serde_json::to_writer(&mut *w, &results)?;
-            w.write_all(b"\n")
-        })?,
+        Some(f) if streamed => {
+            let parts = json::document(&mut results).map_err(|e| CliError::input(e.to_string()))?;
+            output::write_file_with(Path::new(f), a.force, &inputs, |w| {
+                json::write_parts(&mut *w, &parts)?;
+                w.write_all(b"\n")
+            })?
+        }
         Some(f) => output::write_file(Path::new(f), json_text.as_bytes(), a.force, &inputs)?,
         None => {}
     }

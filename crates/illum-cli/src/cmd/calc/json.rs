@@ -121,14 +121,16 @@ impl Text {
         }
         let dst = &mut self.buf[at..];
         // Two overlapping moves of a fixed size cover any length in [size, 2 × size].
-        if n >= 16 && n <= 32 {
-            dst[..16].copy_from_slice(&b[..16]);
-            dst[n - 16..n].copy_from_slice(&b[n - 16..]);
-        } else if n >= 8 && n < 16 {
-            dst[..8].copy_from_slice(&b[..8]);
-            dst[n - 8..n].copy_from_slice(&b[n - 8..]);
-        } else {
-            dst[..n].copy_from_slice(b);
+        match n {
+            16..=32 => {
+                dst[..16].copy_from_slice(&b[..16]);
+                dst[n - 16..n].copy_from_slice(&b[n - 16..]);
+            }
+            8..=15 => {
+                dst[..8].copy_from_slice(&b[..8]);
+                dst[n - 8..n].copy_from_slice(&b[n - 8..]);
+            }
+            _ => dst[..n].copy_from_slice(b),
         }
         self.len = at + n;
     }

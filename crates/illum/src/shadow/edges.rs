@@ -24,16 +24,17 @@ const GAP: f64 = 1e-13;
 /// Buffers reused between receivers.
 #[derive(Default)]
 pub(super) struct Scratch {
-    /// Per polygon (the piece first, then the shadows that meet its box): its first line
-    /// in `lines`, its bounding box, which it is (0 the piece, k the shadow k − 1).
+    /// Per polygon (the piece first, then the shadows that meet its box): its first block
+    /// of lines in `lines`, its bounding box, which it is (0 the piece, k the shadow k − 1).
     polys: Vec<(usize, P2, P2, usize)>,
-    /// The polygons' edge lines as unit-normal k (k₀ + k₁ a + k₂ b ≥ 0 inside, m).
-    lines: Vec<[f64; 3]>,
+    /// The polygons' edge lines, four to a block, each polygon's last block padded.
+    lines: Vec<Lines4>,
     /// Covered intervals of the edge at hand (parameters along it).
     cover: Vec<(f64, f64)>,
     /// Per polygon, the range in `near` of the shadows whose box meets its box.
     near_of: Vec<(usize, usize)>,
-    /// The indices (in `polys`, ascending) of those shadows, polygon after polygon.
+    /// The indices (in `polys`, ascending) of those shadows, polygon after polygon (a buffer
+    /// of at least polygons² entries; only the ranges in `near_of` are meant).
     near: Vec<usize>,
     /// The boundary's parts (a, b), directed as the lit part's boundary runs.
     pub(super) parts: Vec<(P2, P2)>,
@@ -62,6 +63,24 @@ impl Scratch {
 /// Why the boundary integral was not taken.
 struct Degenerate;
 
+/// Four edge lines as unit-normal k (k₀ + k₁ a + k₂ b ≥ 0 inside, m), one per lane, side by
+/// side so that a segment is tested against four lines at once.
+#[derive(Clone, Copy)]
+#[repr(C, align(32))]
+struct Lines4 {
+    /// k₀ (m), k₁, k₂ of each lane.
+    k: [[f64; 4]; 3],
+}
+
+/// The line a padding lane holds: +∞ inside everywhere (every finite point strictly inside,
+/// never along), so it changes no test.
+const PAD: [f64; 3] = [f64::INFINITY, 0.0, 0.0];
+
+/// How many blocks of [`Lines4`] hold `count` lines.
+fn blocks(count: usize) -> usize {
+    count.div_ceil(4)
+}
+
 /// Σ `term(a, b)` over the directed boundary of `piece` (convex, counter-clockwise) less the
 /// union of `shadows` (convex, counter-clockwise), the boundary running counter-clockwise about
 /// the lit part; `None` where the boundary is degenerate (see the module doc).
@@ -78,7 +97,10 @@ pub(super) fn lit_boundary_sum(
 }
 
 /// The parts of the directed boundary of [`lit_boundary_sum`] into `scratch.parts`, edge
-/// after edge (`scratch.ends`); `None` where the boundary is degenerate.
+/// after edge (`scratch.ends`); `None` where the boundary is degenerate. Compiled for several
+/// instruction sets (no fused multiply-add: Rust does not contract), so that the segment tests
+/// ([`inside_lanes`], inlined) take four lines at a time.
+#[multiversion::multiversion(targets("x86_64+avx2+fma", "x86_64+avx", "aarch64+neon"))]
 pub(super) fn lit_boundary_parts(
     piece: &[P2],
     shadows: &[Vec<P2>],
@@ -126,7 +148,7 @@ impl<'a> Polys<'a> {
 
 /// Whether the boxes (lo, hi) meet, touching included.
 fn boxes_meet(alo: P2, ahi: P2, blo: P2, bhi: P2) -> bool {
-    alo[0] <= bhi[0] && blo[0] <= ahi[0] && alo[1] <= bhi[1] && blo[1] <= ahi[1]
+    (alo[0] <= bhi[0]) & (blo[0] <= ahi[0]) & (alo[1] <= bhi[1]) & (blo[1] <= ahi[1])
 }
 
 /// Whether the polygon `v` has the edge `a`→`b` (the same bits).
@@ -145,25 +167,31 @@ impl Geometry {
     /// box misses the piece's left out (no part of the boundary, nothing to cover there), and
     /// per polygon the other shadows whose box meets its own (only those can cover its
     /// edges); `None` for an edge too short.
+    #[inline(always)]
     fn prepare(&self, piece: &[P2], shadows: &[Vec<P2>], s: &mut Scratch) -> Option<()> {
         self.prepare_lines(piece, shadows, s)?;
-        s.near.clear();
         s.near_of.clear();
-        for i in 0..s.polys.len() {
+        let n = s.polys.len();
+        if s.near.len() < n * n {
+            s.near.resize(n * n, 0);
+        }
+        // Each candidate written, and kept by moving on (no branch per pair).
+        let mut k = 0;
+        for i in 0..n {
             let (_, lo, hi, _) = s.polys[i];
-            let first = s.near.len();
-            for j in 1..s.polys.len() {
+            let first = k;
+            for j in 1..n {
                 let (_, jlo, jhi, _) = s.polys[j];
-                if j != i && boxes_meet(lo, hi, jlo, jhi) {
-                    s.near.push(j);
-                }
+                s.near[k] = j;
+                k += usize::from((j != i) & boxes_meet(lo, hi, jlo, jhi));
             }
-            s.near_of.push((first, s.near.len()));
+            s.near_of.push((first, k));
         }
         Some(())
     }
 
     /// The lines and boxes of [`Geometry::prepare`].
+    #[inline(always)]
     fn prepare_lines(&self, piece: &[P2], shadows: &[Vec<P2>], s: &mut Scratch) -> Option<()> {
         s.polys.clear();
         s.lines.clear();
@@ -174,7 +202,14 @@ impl Geometry {
             if which > 0 && !boxes_meet(lo, hi, plo, phi) {
                 continue;
             }
-            s.polys.push((s.lines.len(), lo, hi, which));
+            let first = s.lines.len();
+            s.polys.push((first, lo, hi, which));
+            s.lines.resize(
+                first + blocks(v.len()),
+                Lines4 {
+                    k: [[PAD[0]; 4], [PAD[1]; 4], [PAD[2]; 4]],
+                },
+            );
             for e in 0..v.len() {
                 let (a, b) = (v[e], v[(e + 1) % v.len()]);
                 let (dx, dy) = (b[0] - a[0], b[1] - a[1]);
@@ -183,7 +218,10 @@ impl Geometry {
                     return None;
                 }
                 let (nx, ny) = (-dy / len, dx / len);
-                s.lines.push([-(nx * a[0] + ny * a[1]), nx, ny]);
+                let line = &mut s.lines[first + e / 4].k;
+                line[0][e % 4] = -(nx * a[0] + ny * a[1]);
+                line[1][e % 4] = nx;
+                line[2][e % 4] = ny;
             }
         }
         Some(())
@@ -191,6 +229,7 @@ impl Geometry {
 
     /// The parts of polygon `i`'s edge `a`→`b` on the lit part's boundary into `s.parts`: the
     /// piece's edges (i = 0) as they run, a shadow's reversed and only within the piece.
+    #[inline(always)]
     fn edge_parts(
         &self,
         i: usize,
@@ -202,7 +241,7 @@ impl Geometry {
         let (t0, t1) = if i == 0 {
             (0.0, 1.0)
         } else {
-            match self.inside(a, b, s, 0, polys.piece.len())? {
+            match self.inside(a, b, &s.lines[..blocks(polys.piece.len())])? {
                 Some(t) => t,
                 None => return Ok(()),
             }
@@ -219,7 +258,7 @@ impl Geometry {
                 continue;
             }
             let vj = polys.of(which);
-            match self.inside(a, b, s, first, vj.len()) {
+            match self.inside(a, b, &s.lines[first..first + blocks(vj.len())]) {
                 Ok(Some(c)) => s.cover.push(c),
                 Ok(None) => {}
                 // Shared with a shadow on its other side (two triangles of a mesh): inside
@@ -271,22 +310,35 @@ impl Geometry {
     }
 
     /// The parameters (t₀, t₁) ⊂ [0, 1] of the segment `a`→`b` inside the convex polygon whose
-    /// `count` lines start at `first`, or `None` when it has no length there;
-    /// [`Degenerate`] when the segment runs along one of its lines where it is inside the
-    /// others.
-    fn inside(
+    /// lines are `lines`, or `None` when it has no length there; [`Degenerate`] when the
+    /// segment runs along one of its lines where it is inside the others. The lines are
+    /// taken four at a time ([`inside_lanes`]): the same answer, bit for bit, as one by one
+    /// (the bounds are the largest and smallest crossing, whatever the order).
+    #[inline(always)]
+    fn inside(&self, a: P2, b: P2, lines: &[Lines4]) -> Result<Option<(f64, f64)>, Degenerate> {
+        match inside_lanes(self.tol, a, b, lines) {
+            (t0, t1, 0) => Ok(Some((t0, t1))),
+            (_, _, 1) => Ok(None),
+            _ => Err(Degenerate),
+        }
+    }
+
+    /// [`Geometry::inside`], line after line (the reference of [`inside_lanes`]).
+    #[cfg(test)]
+    fn inside_one_by_one(
         &self,
         a: P2,
         b: P2,
-        s: &Scratch,
-        first: usize,
-        count: usize,
+        lines: &[Lines4],
     ) -> Result<Option<(f64, f64)>, Degenerate> {
         let (mut t0, mut t1) = (0.0f64, 1.0f64);
         let mut along = false;
-        for k in &s.lines[first..first + count] {
-            let fa = k[0] + k[1] * a[0] + k[2] * a[1];
-            let fb = k[0] + k[1] * b[0] + k[2] * b[1];
+        for l in lines
+            .iter()
+            .flat_map(|l| (0..4).map(|j| [l.k[0][j], l.k[1][j], l.k[2][j]]))
+        {
+            let fa = l[0] + l[1] * a[0] + l[2] * a[1];
+            let fb = l[0] + l[1] * b[0] + l[2] * b[1];
             if fa.abs() <= self.tol && fb.abs() <= self.tol {
                 along = true;
                 continue;
@@ -311,6 +363,44 @@ impl Geometry {
             return Err(Degenerate);
         }
         Ok(Some((t0, t1)))
+    }
+}
+
+/// [`Geometry::inside`] four lines side by side, without branches: (t₀, t₁, 0) inside,
+/// (_, _, 1) no length there, (_, _, 2) degenerate. Each lane computes what the line-by-line
+/// test does (the same operations, no fused multiply-add), a crossing at NaN left out as
+/// `f64::max`/`min` leave it out.
+#[inline(always)]
+fn inside_lanes(tol: f64, a: P2, b: P2, lines: &[Lines4]) -> (f64, f64, u8) {
+    let (mut lo, mut hi) = ([0.0f64; 4], [1.0f64; 4]);
+    let (mut out, mut along) = ([0u64; 4], [0u64; 4]);
+    for l in lines {
+        for j in 0..4 {
+            let fa = l.k[0][j] + l.k[1][j] * a[0] + l.k[2][j] * a[1];
+            let fb = l.k[0][j] + l.k[1][j] * b[0] + l.k[2][j] * b[1];
+            let al = (fa.abs() <= tol) & (fb.abs() <= tol);
+            let na = fa < 0.0;
+            let both_out = na & (fb < 0.0);
+            let both_in = (fa >= 0.0) & (fb >= 0.0);
+            let cross = !(al | both_out | both_in);
+            let t = fa / (fa - fb);
+            let t_lo = if cross & na { t } else { f64::NEG_INFINITY };
+            let t_hi = if cross & !na { t } else { f64::INFINITY };
+            // A NaN compares false: left out.
+            lo[j] = if t_lo > lo[j] { t_lo } else { lo[j] };
+            hi[j] = if t_hi < hi[j] { t_hi } else { hi[j] };
+            out[j] |= u64::from(both_out & !al);
+            along[j] |= u64::from(al);
+        }
+    }
+    let t0 = lo[0].max(lo[1]).max(lo[2].max(lo[3]));
+    let t1 = hi[0].min(hi[1]).min(hi[2].min(hi[3]));
+    if (out[0] | out[1] | out[2] | out[3]) != 0 || t1 <= t0 {
+        (t0, t1, 1)
+    } else if (along[0] | along[1] | along[2] | along[3]) != 0 {
+        (t0, t1, 2)
+    } else {
+        (t0, t1, 0)
     }
 }
 
@@ -360,6 +450,68 @@ mod tests {
         assert!(lit_area(&q, &[square(0.0, 0.2, 0.3)]).is_none());
         let (a, b) = (square(0.2, 0.2, 0.3), square(0.5, 0.1, 0.3));
         assert!(lit_area(&q, &[a, b]).is_none());
+    }
+
+    /// The lines four at a time against one by one, bit for bit, on random convex polygons
+    /// of 3 to 9 edges and segments crossing them, along their edges (within and beyond the
+    /// tolerance), through their corners and with a NaN end; each outcome occurs.
+    #[test]
+    fn lanes_equal_one_by_one() {
+        let mut seed = 12_345u64;
+        let mut r = || {
+            seed = seed
+                .wrapping_mul(6_364_136_223_846_793_005)
+                .wrapping_add(1_442_695_040_888_963_407);
+            (seed >> 11) as f64 / (1u64 << 53) as f64
+        };
+        let geo = Geometry {
+            tol: 1e-9,
+            gap: 0.0,
+        };
+        let mut seen = [0usize; 3];
+        for _ in 0..2000 {
+            let sides = 3 + (r() * 7.0) as usize;
+            let (phase, size) = (r() * 6.3, 0.1 + r());
+            let v: Vec<P2> = (0..sides)
+                .map(|k| {
+                    let w = phase + k as f64 * std::f64::consts::TAU / sides as f64;
+                    [size * w.cos(), size * w.sin()]
+                })
+                .collect();
+            let mut s = Scratch::default();
+            geo.prepare_lines(&v, &[], &mut s)
+                .expect("edges long enough");
+            let lines = &s.lines[..blocks(sides)];
+            for case in 0..20 {
+                let (a, b) = match case % 5 {
+                    // Along an edge, off it by about 10⁻¹⁰ or 10⁻⁸ of the polygon.
+                    0 | 1 => {
+                        let e = (r() * sides as f64) as usize % sides;
+                        let (p, q) = (v[e], v[(e + 1) % sides]);
+                        let off = if case % 5 == 0 { 1e-10 } else { 1e-8 };
+                        let at =
+                            |t: f64| [p[0] + (q[0] - p[0]) * t + off, p[1] + (q[1] - p[1]) * t];
+                        (at(r() * 2.0 - 0.5), at(r() * 2.0 - 0.5))
+                    }
+                    2 => (v[0], [2.0 * r() - 1.0, 2.0 * r() - 1.0]),
+                    3 => ([f64::NAN, r()], [r(), r()]),
+                    _ => (
+                        [2.0 * r() - 1.0, 2.0 * r() - 1.0],
+                        [2.0 * r() - 1.0, 2.0 * r() - 1.0],
+                    ),
+                };
+                let got = geo.inside(a, b, lines);
+                let want = geo.inside_one_by_one(a, b, lines);
+                let key = |x: &Result<Option<(f64, f64)>, Degenerate>| match x {
+                    Ok(Some((t0, t1))) => (0, t0.to_bits(), t1.to_bits()),
+                    Ok(None) => (1, 0, 0),
+                    Err(Degenerate) => (2, 0, 0),
+                };
+                assert_eq!(key(&got), key(&want), "{v:?}: {a:?} → {b:?}");
+                seen[key(&got).0] += 1;
+            }
+        }
+        assert!(seen.iter().all(|&k| k > 100), "{seen:?}");
     }
 
     /// Two triangles sharing their diagonal (as a quad's do) cast the quad's shadow.

@@ -544,8 +544,8 @@ fn cast_shadows(
                 p,
                 ms,
                 h_plane,
-                t,
-                &quad_of(t, &hits[j].1),
+                (*id, t),
+                &occ.quad(*id, t, &hits[j].1),
                 &mut out[count],
             ),
             None => {
@@ -554,13 +554,16 @@ fn cast_shadows(
                     .and_then(|q| position(k, q))
                     .filter(|&j| j > k);
                 let merged = hinge.is_some_and(|j| {
-                    hinge_shadow(occ, src, p, ms, h_plane, t, &hits[j].1, &mut out[count])
+                    let q = occ.quad(*id, t, &hits[j].1);
+                    let pair = [(*id, t), (hits[j].0, &hits[j].1)];
+                    hinge_shadow(occ, src, p, ms, h_plane, pair, &q, &mut out[count])
                 });
                 if merged {
                     taken[hinge.unwrap_or(k)] = true;
                     true
                 } else {
-                    shadow(occ, src, p, ms, h_plane, t, &t.vertices(), &mut out[count])
+                    let vs = t.vertices();
+                    shadow(occ, src, p, ms, h_plane, (*id, t), &vs, &mut out[count])
                 }
             }
         };
@@ -579,8 +582,8 @@ fn find_near(hits: &[(u32, Triangle)], k: usize, id: u32) -> Option<usize> {
     })
 }
 
-/// The shadow of the triangles `t` and `u` (sharing an edge, no convex planar quad) as one
-/// convex quad into `out`, counter-clockwise: where neither is edge-on, both lie wholly
+/// The shadow of the triangles `t` and `u` (sharing an edge, no convex planar quad; `q` their
+/// quad, [`quad_of`]) as one convex quad into `out`, counter-clockwise: where neither is edge-on, both lie wholly
 /// between `p` and the source's plane and the quad of the projected vertices is strictly
 /// convex (every corner's twice-area above the sliver bound), the union of their shadows is
 /// that quad exactly (the projected vertices are the same either way); false otherwise (each
@@ -592,22 +595,16 @@ fn hinge_shadow(
     p: DVec3,
     ms: DVec3,
     h_plane: f64,
-    t: &Triangle,
-    u: &Triangle,
+    [t, u]: [(u32, &Triangle); 2],
+    q: &[DVec3; 4],
     out: &mut Vec<P2>,
 ) -> bool {
-    let edge_on = |t: &Triangle| {
-        let tn = (t.b - t.a).cross(t.c - t.a);
-        let tl = tn.length();
-        tl == 0.0 || (p - t.a).dot(tn).abs() <= occ.eps * tl
-    };
-    if edge_on(t) || edge_on(u) {
+    if occ.edge_on(t.0, t.1, p) || occ.edge_on(u.0, u.1, p) {
         return false;
     }
     let h = |q: DVec3| (q - p).dot(ms);
     let near = 1e-9 * h_plane;
     let far = h_plane * (1.0 - 1e-12);
-    let q = quad_of(t, u);
     if !q.iter().all(|&v| h(v) - near >= 0.0 && far - h(v) >= 0.0) {
         return false;
     }
@@ -746,13 +743,26 @@ fn signed_solid_angle<'p>(
 /// The convex quad of the triangles `a` and `b` that share an edge (see
 /// [`Occluders::partner`]), in `a`'s order.
 pub(super) fn quad_of(a: &Triangle, b: &Triangle) -> [DVec3; 4] {
+    quad_from(a, b, quad_form(a, b))
+}
+
+/// How [`quad_of`] forms the quad of `a` and `b`: the edge of `a` that `b` shares (0–2) and
+/// `b`'s vertex off it (0–2).
+pub(super) fn quad_form(a: &Triangle, b: &Triangle) -> [u8; 2] {
     let va = a.vertices();
     let vb = b.vertices();
-    let other = *vb.iter().find(|v| !va.contains(v)).unwrap_or(&vb[0]);
+    let other = vb.iter().position(|v| !va.contains(v)).unwrap_or(0);
     // The edge of a that b shares: the one whose end points b holds.
     let j = (0..3)
         .find(|&j| vb.contains(&va[j]) && vb.contains(&va[(j + 1) % 3]))
         .unwrap_or(0);
+    [j as u8, other as u8]
+}
+
+/// The quad of `a` and `b` formed as `form` ([`quad_form`]) says.
+pub(super) fn quad_from(a: &Triangle, b: &Triangle, form: [u8; 2]) -> [DVec3; 4] {
+    let va = a.vertices();
+    let (j, other) = (form[0] as usize, b.vertices()[form[1] as usize]);
     let mut q = [DVec3::ZERO; 4];
     for (k, slot) in q.iter_mut().enumerate() {
         *slot = match k.cmp(&(j + 1)) {
@@ -794,14 +804,12 @@ fn shadow(
     p: DVec3,
     ms: DVec3,
     h_plane: f64,
-    t: &Triangle,
+    (id, t): (u32, &Triangle),
     vs: &[DVec3],
     out: &mut Vec<P2>,
 ) -> bool {
     // Edge-on occluders (their plane through p) block nothing.
-    let tn = (t.b - t.a).cross(t.c - t.a);
-    let tl = tn.length();
-    if tl == 0.0 || (p - t.a).dot(tn).abs() <= occ.eps * tl {
+    if occ.edge_on(id, t, p) {
         return false;
     }
     // Keep the part between p and the source's plane: ε·H ≤ h ≤ H (1 − 10⁻¹²).

@@ -100,6 +100,11 @@ pub struct Occluders {
     /// planar quad (a non-planar quad's or a mesh's two triangles), else `u32::MAX`: where
     /// their shadows make a convex quad, it is cast as one (the union of the two, exactly).
     hinges: Vec<u32>,
+    /// Per triangle with a partner or a hinge, how its quad with that one is formed
+    /// ([`exact::quad_form`]), so that the quad is not looked for per receiver.
+    forms: Vec<[u8; 2]>,
+    /// Per triangle, (b − a) × (c − a) and its length (m²), for the edge-on test.
+    normals: Vec<(DVec3, f64)>,
 }
 
 /// The shadow-ray tolerance ε (m) for geometry within `b` (see the module's epsilon scheme).
@@ -122,6 +127,21 @@ impl Occluders {
     pub fn new(triangles: Vec<Triangle>) -> Occluders {
         let partners = quad_partners(&triangles);
         let hinges = hinge_partners(&triangles, &partners);
+        let forms = (0..triangles.len())
+            .map(|i| {
+                let other = partners[i].min(hinges[i]);
+                triangles
+                    .get(other as usize)
+                    .map_or([0, 0], |u| exact::quad_form(&triangles[i], u))
+            })
+            .collect();
+        let normals = triangles
+            .iter()
+            .map(|t| {
+                let tn = (t.b - t.a).cross(t.c - t.a);
+                (tn, tn.length())
+            })
+            .collect();
         let bvh = Bvh::new(triangles);
         let eps = ray_epsilon(&bvh.bounds());
         Occluders {
@@ -130,6 +150,8 @@ impl Occluders {
             panes: None,
             partners,
             hinges,
+            forms,
+            normals,
         }
     }
 
@@ -139,6 +161,19 @@ impl Occluders {
             .get(id as usize)
             .copied()
             .filter(|&q| q != u32::MAX)
+    }
+
+    /// The convex quad of triangle `t` (index `id`) and `u`, its partner or hinge, in `t`'s
+    /// order: [`exact::quad_of`] as formed once for all receivers.
+    fn quad(&self, id: u32, t: &Triangle, u: &Triangle) -> [DVec3; 4] {
+        exact::quad_from(t, u, self.forms[id as usize])
+    }
+
+    /// Whether triangle `t` (index `id`) is degenerate or seen edge-on from `p` (its plane
+    /// within ε of p): it blocks nothing.
+    fn edge_on(&self, id: u32, t: &Triangle, p: DVec3) -> bool {
+        let (tn, tl) = self.normals[id as usize];
+        tl == 0.0 || (p - t.a).dot(tn).abs() <= self.eps * tl
     }
 
     /// The triangle that shares an edge with triangle `id` without making a convex planar

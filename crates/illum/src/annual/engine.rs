@@ -2,7 +2,7 @@
 //! function) and [`AnnualPrepared::illuminance`] (per sensor: coefficients, then every hour).
 
 use super::coefficients::{patch_direct, patch_points, sky_and_ground, Fragmented, SunNodes};
-use super::hours::{hours, Hour, Layout, LitHour};
+use super::hours::{fill_indirect_sky, hours, Hour, Layout, LitHour};
 use super::options::AnnualOptions;
 use super::product::Block;
 use crate::illuminance::Receiver;
@@ -239,7 +239,16 @@ pub fn prepare(
                 &room,
             );
             let t = Transfer::with_panes(&room, panes, occ, &scene.calc.radiosity, progress)?;
-            prepared.indirect = Some(prepared.solve_basis(t, progress)?);
+            let indirect = prepared.solve_basis(t, progress)?;
+            let ki = prepared.layout.indirect.len();
+            let live: Vec<usize> = indirect
+                .columns
+                .iter()
+                .copied()
+                .filter(|&k| k < ki)
+                .collect();
+            fill_indirect_sky(&mut prepared.lit, &prepared.layout, &live);
+            prepared.indirect = Some(indirect);
         }
     }
     Ok(prepared)

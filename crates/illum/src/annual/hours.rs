@@ -348,23 +348,16 @@ thread_local! {
 }
 
 /// The hour's multipliers of the coefficients, in the layout of [`Layout`]: sky luminance at
-/// the direct grid's nodes (already in `out`, empty without a sky), at the indirect grid's
-/// nodes, the ground's luminance (`out` ends `layout.indirect_sun` long); returned, the sun's
-/// direct normal value spread over the indirect sun's nodes by the basis weights (the
-/// columns that are not zero, each value summed as into a row of zeros).
+/// the direct grid's nodes (already in `out`, empty without a sky), +0 at the indirect grid's
+/// nodes ([`fill_indirect_sky`] sets the live ones), the ground's luminance (`out` ends
+/// `layout.indirect_sun` long); returned, the sun's direct normal value spread over the
+/// indirect sun's nodes by the basis weights (the columns that are not zero, each value
+/// summed as into a row of zeros).
 fn multipliers(h: &LitHour, layout: &Layout, out: &mut Vec<f64>) -> Vec<(usize, f64)> {
     if h.sky.is_none() {
         out.clear();
     }
     out.resize(layout.indirect_sun, 0.0);
-    if let Some(sky) = &h.sky {
-        INDIRECT_REL.with_borrow_mut(|rel| {
-            sky.relative_luminances(&layout.indirect_dirs, rel);
-            for (o, r) in out[layout.indirect_sky..].iter_mut().zip(rel.iter()) {
-                *o = sky.zenith_luminance * r;
-            }
-        });
-    }
     out[layout.ground] = h.ground_luminance;
     let mut sun: Vec<(usize, f64)> = Vec::new();
     if let Some(s) = &h.sun {
@@ -379,6 +372,27 @@ fn multipliers(h: &LitHour, layout: &Layout, out: &mut Vec<f64>) -> Vec<(usize, 
     }
     sun.retain(|&(_, v)| v != 0.0);
     sun
+}
+
+/// Sets each lit hour's sky luminance at the indirect grid's `live` nodes (indices into
+/// `layout.indirect_dirs`, ascending) in its multipliers; the other indirect nodes stay +0.
+/// Only the live nodes (those some patch sees) have coefficients that are not +0, so the
+/// products are the same bits as with the sky at every node (c · L = +0 for c = +0).
+pub(super) fn fill_indirect_sky(lit: &mut [LitHour], layout: &Layout, live: &[usize]) {
+    if live.is_empty() {
+        return;
+    }
+    let dirs: Vec<DVec3> = live.iter().map(|&k| layout.indirect_dirs[k]).collect();
+    lit.par_iter_mut().for_each(|h| {
+        let Some(sky) = &h.sky else { return };
+        let out = &mut h.multipliers[layout.indirect_sky..layout.ground];
+        INDIRECT_REL.with_borrow_mut(|rel| {
+            sky.relative_luminances(&dirs, rel);
+            for (&k, r) in live.iter().zip(rel.iter()) {
+                out[k] = sky.zenith_luminance * r;
+            }
+        });
+    });
 }
 
 /// Where each part of a coefficient row lies.

@@ -305,17 +305,12 @@ impl Dense {
         }
         for r in 0..n {
             let (done, rest) = x.split_at_mut(r * k);
-            let xr = &mut rest[..k];
-            for (c, xc) in done.chunks_exact(k).enumerate() {
-                axpy(xr, -self.lu[r * n + c], xc);
-            }
+            subtract_rows(&mut rest[..k], &self.lu[r * n..r * n + r], done);
         }
         for r in (0..n).rev() {
             let (head, tail) = x.split_at_mut((r + 1) * k);
             let xr = &mut head[r * k..];
-            for (c, xc) in tail.chunks_exact(k).enumerate() {
-                axpy(xr, -self.lu[r * n + r + 1 + c], xc);
-            }
+            subtract_rows(xr, &self.lu[r * n + r + 1..(r + 1) * n], tail);
             let d = self.lu[r * n + r];
             xr.iter_mut()
                 .for_each(|v| *v = if d != 0.0 { *v / d } else { 0.0 });
@@ -324,7 +319,17 @@ impl Dense {
     }
 }
 
+/// y −= Σ_c l[c] x_c over the rows x_c (of y's length) of `rows`, each as [`axpy`] with −l[c]
+/// in order (the same bits on every target: separate multiply and add, never fused).
+#[multiversion::multiversion(targets("x86_64+avx2+fma", "x86_64+avx", "aarch64+neon"))]
+fn subtract_rows(y: &mut [f64], l: &[f64], rows: &[f64]) {
+    for (&lc, xc) in l.iter().zip(rows.chunks_exact(y.len().max(1))) {
+        axpy(y, -lc, xc);
+    }
+}
+
 /// y += a x (same lengths).
+#[inline(always)]
 fn axpy(y: &mut [f64], a: f64, x: &[f64]) {
     if a != 0.0 {
         for (y, x) in y.iter_mut().zip(x) {
@@ -353,17 +358,25 @@ fn lu_factor_rows(mut a: Vec<f64>, n: usize) -> (Vec<f64>, Vec<usize>) {
         if d == 0.0 {
             continue;
         }
-        rest.par_chunks_mut(n).with_min_len(64).for_each(|row| {
-            let m = row[c] / d;
-            row[c] = m;
-            if m != 0.0 {
-                for (x, u) in row[c + 1..].iter_mut().zip(&prow[c + 1..]) {
-                    *x -= m * u;
-                }
-            }
-        });
+        rest.par_chunks_mut(n)
+            .with_min_len(64)
+            .for_each(|row| eliminate(row, prow, c, d));
     }
     (a, pivot)
+}
+
+/// One row's elimination step of [`lu_factor_rows`] below pivot `c` (value `d`, row `prow`):
+/// its multiplier m = row[c] / d stored at `c`, then row[j] −= m prow[j] beyond it (the same
+/// bits on every target: separate multiply and subtract, never fused).
+#[multiversion::multiversion(targets("x86_64+avx2+fma", "x86_64+avx", "aarch64+neon"))]
+fn eliminate(row: &mut [f64], prow: &[f64], c: usize, d: f64) {
+    let m = row[c] / d;
+    row[c] = m;
+    if m != 0.0 {
+        for (x, u) in row[c + 1..].iter_mut().zip(&prow[c + 1..]) {
+            *x -= m * u;
+        }
+    }
 }
 
 #[cfg(test)]

@@ -351,8 +351,9 @@ impl Sky {
     /// first), with the gradation term 1 + a exp(b / cos Z) of the CIE and Perez models
     /// computed once per run of consecutive directions of the same altitude (the rings of a
     /// sky grid) instead of once per direction. For the Perez model the indicatrix's
-    /// exp(d χ) of every direction is computed in one vectorised pass ([`exp_in_place`],
-    /// relative error below 10⁻¹⁵ against libm): the values agree with
+    /// χ = acos(ω · sun) and exp(d χ) of every direction are computed in vectorised passes
+    /// ([`acos_poly`], absolute error below 10⁻¹⁵ rad, and [`exp_in_place`], relative error
+    /// below 10⁻¹⁵, both against libm): the values agree with
     /// [`Sky::relative_luminance`] to a few units in the last place, not bit for bit.
     pub fn relative_luminances(&self, dirs: &[DVec3], out: &mut Vec<f64>) {
         out.clear();
@@ -362,11 +363,9 @@ impl Sky {
             out.extend(dirs.iter().map(|w| self.relative_luminance(*w)));
             return;
         }
-        // d χ of every direction, then e^(d χ) in place.
-        out.extend(
-            dirs.iter()
-                .map(|w| d * w.dot(self.sun).clamp(-1.0, 1.0).acos()),
-        );
+        // d χ of every direction (χ by the vectorised [`acos_poly`]), then e^(d χ) in place.
+        out.extend(dirs.iter().map(|w| w.dot(self.sun).clamp(-1.0, 1.0)));
+        scaled_acos_slice(out, d);
         exp_in_place(out);
         // (cos Z, its gradation term) of the last direction: a ring shares w.z exactly.
         let mut last = (f64::NAN, 1.0);
@@ -461,6 +460,59 @@ impl Sky {
     /// The illuminance of an unobstructed horizontal surface, lx (or W/m²).
     pub fn horizontal_illuminance(&self) -> f64 {
         self.illuminance(DVec3::Z)
+    }
+}
+
+/// k · acos(x) for every x of `xs` (each in [−1, 1]), in place, vectorised ([`acos_poly`]).
+#[multiversion::multiversion(targets("x86_64+avx2+fma", "x86_64+avx", "aarch64+neon"))]
+fn scaled_acos_slice(xs: &mut [f64], k: f64) {
+    for x in xs.iter_mut() {
+        *x = k * acos_poly(*x);
+    }
+}
+
+/// The minimax polynomial P(z) (degree 12, Chebyshev fit on [0, 1/4]) of
+/// (asin √z − √z) / z^(3/2) = Σ C(2n, n) zⁿ⁻¹ / (4ⁿ (2n + 1)), n ≥ 1, lowest degree first: its
+/// relative error is below 1.1 · 10⁻¹⁵ on [0, 1/4].
+const ASIN_P: [f64; 13] = [
+    0.166_666_666_666_666_77,
+    0.074_999_999_999_971_6,
+    0.044_642_857_148_466_865,
+    0.030_381_943_996_586_686,
+    0.022_372_178_022_204_838,
+    0.017_352_282_267_161_085,
+    0.013_972_773_654_576_168,
+    0.011_464_378_455_082_44,
+    0.010_417_761_340_589_013,
+    0.005_051_120_669_924_484,
+    0.018_511_435_345_645_59,
+    -0.016_603_026_045_072_317,
+    0.029_969_174_124_507_978,
+];
+
+/// acos x for x in [−1, 1], branch-free (vectorisable): with a = |x|, asin of y = a (a ≤ ½,
+/// z = a²) or of y = √((1 − a)/2) (a > ½, z = (1 − a)/2, 1 − a exact) as y + y z P(z)
+/// ([`ASIN_P`]), then acos a = π/2 − asin a or 2 asin y, and acos(−a) = π − acos a. Measured
+/// against libm's `acos` at 4·10⁶ points of [−1, 1] (the test below): absolute difference
+/// below 10⁻¹⁵ rad.
+#[inline(always)]
+fn acos_poly(x: f64) -> f64 {
+    let a = x.abs();
+    let big = a > 0.5;
+    let half = (1.0 - a) * 0.5;
+    let z = if big { half } else { a * a };
+    let root = half.sqrt();
+    let y = if big { root } else { a };
+    let mut p = 0.0;
+    for &c in ASIN_P.iter().rev() {
+        p = p * z + c;
+    }
+    let asin = y + y * (z * p);
+    let acos_a = if big { 2.0 * asin } else { FRAC_PI_2 - asin };
+    if x < 0.0 {
+        PI - acos_a
+    } else {
+        acos_a
     }
 }
 
@@ -650,6 +702,30 @@ mod tests {
         let mut nan = [f64::NAN, 0.5];
         exp_in_place(&mut nan);
         assert!(nan[0].is_nan() && nan[1] == 0.5f64.exp());
+    }
+
+    /// The vectorised acos against libm: absolute difference below 10⁻¹⁵ rad over [−1, 1]
+    /// (densely, and near ±1 and ±½ where the reduction changes), exact at 1, 0 and −1.
+    #[test]
+    fn the_vectorised_acos_is_libm_within_1e_15_rad() {
+        let n = 4_000_000;
+        let mut xs: Vec<f64> = (0..=n).map(|i| -1.0 + 2.0 * i as f64 / n as f64).collect();
+        for c in [-1.0f64, -0.5, 0.5, 1.0] {
+            xs.extend((1..2000).map(|i| c + c.signum() * (i as f64 - 1000.0) * 1e-12));
+        }
+        xs.retain(|x| x.abs() <= 1.0);
+        let mut got = xs.clone();
+        scaled_acos_slice(&mut got, 1.0);
+        let worst = xs
+            .iter()
+            .zip(&got)
+            .map(|(x, g)| (g - x.acos()).abs())
+            .fold(0.0f64, f64::max);
+        assert!(worst < 1e-15, "{worst:e}");
+        assert_eq!(
+            [acos_poly(1.0), acos_poly(0.0), acos_poly(-1.0)],
+            [0.0, FRAC_PI_2, PI]
+        );
     }
 
     #[test]

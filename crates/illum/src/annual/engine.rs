@@ -2,7 +2,7 @@
 //! function) and [`AnnualPrepared::illuminance`] (per sensor: coefficients, then every hour).
 
 use super::coefficients::{patch_direct, patch_points, sky_and_ground, Fragmented, SunNodes};
-use super::hours::{fill_indirect_sky, hours, Hour, Layout, LitHour};
+use super::hours::{fill_indirect_sky, hours, Hour, Layout, LitHour, Multipliers};
 use super::options::AnnualOptions;
 use super::product::Block;
 use crate::illuminance::Receiver;
@@ -111,6 +111,8 @@ pub struct AnnualPrepared {
     layout: Layout,
     hours: Vec<Hour>,
     lit: Vec<LitHour>,
+    /// The lit hours' multipliers of the coefficients.
+    multipliers: Multipliers,
     indirect: Option<Indirect>,
     options: AnnualOptions,
     quantity: Quantity,
@@ -198,7 +200,7 @@ pub fn prepare(
         None => SunNodes::all(options.indirect_sky),
     };
     let layout = Layout::new(options.sky, options.indirect_sky, sun);
-    let (hours, lit, tally) = hours(weather, options, scene.quantity, &layout);
+    let (hours, lit, multipliers, tally) = hours(weather, options, scene.quantity, &layout);
     tally_warnings(&tally, &mut warnings);
     let occ = scene.occluders();
     let weather_summary = super::results::WeatherSummary {
@@ -218,6 +220,7 @@ pub fn prepare(
         layout,
         hours,
         lit,
+        multipliers,
         indirect: None,
         options: *options,
         quantity: scene.quantity,
@@ -247,7 +250,12 @@ pub fn prepare(
                 .copied()
                 .filter(|&k| k < ki)
                 .collect();
-            fill_indirect_sky(&mut prepared.lit, &prepared.layout, &live);
+            fill_indirect_sky(
+                &prepared.lit,
+                &mut prepared.multipliers,
+                &prepared.layout,
+                &live,
+            );
             prepared.indirect = Some(indirect);
         }
     }
@@ -544,7 +552,8 @@ impl AnnualPrepared {
         let (mut buf, mut active) = (Vec::new(), Vec::new());
         let mut dots = vec![0.0; sensors.len()];
         for (i, h) in self.lit.iter().enumerate() {
-            block.gather(&h.multipliers, &h.sun_multipliers, &mut buf);
+            let m = self.multipliers.row(h.record);
+            block.gather(m, &h.sun_multipliers, &mut buf);
             Block::active(&buf, &mut active);
             block.dots(&buf, &active, &mut dots);
             for (s, r) in sensors.iter().enumerate() {

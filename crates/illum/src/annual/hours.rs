@@ -55,9 +55,6 @@ pub(super) struct LitHour {
     pub sky: Option<Sky>,
     /// The ground's luminance ρ_g E_global / π.
     pub ground_luminance: f64,
-    /// What multiplies the coefficients in this hour ([`multipliers`]) up to the indirect
-    /// sun's nodes (`Layout::indirect_sun` values).
-    pub multipliers: Vec<f64>,
     /// The indirect sun's multipliers that are not zero (at most 4 of `Layout::sun`'s
     /// columns; every other is 0): (column in the coefficient row, value), columns distinct.
     pub sun_multipliers: Vec<(usize, f64)>,
@@ -78,13 +75,29 @@ pub(super) struct HourTally {
     pub no_inversion: usize,
 }
 
-/// The hours of `weather` and its daylit ones.
+/// What multiplies the coefficients in each lit hour ([`multipliers`]) up to the indirect
+/// sun's nodes: one row of `Layout::indirect_sun` values per record of the weather file, in
+/// one allocation (the rows of the dark records are never written, so their pages are never
+/// touched).
+pub(super) struct Multipliers {
+    width: usize,
+    values: Vec<f64>,
+}
+
+impl Multipliers {
+    /// The row of the record `record`.
+    pub(super) fn row(&self, record: usize) -> &[f64] {
+        &self.values[record * self.width..(record + 1) * self.width]
+    }
+}
+
+/// The hours of `weather`, its daylit ones and their multipliers.
 pub(super) fn hours(
     weather: &Weather,
     opt: &AnnualOptions,
     quantity: Quantity,
     layout: &Layout,
-) -> (Vec<Hour>, Vec<LitHour>, HourTally) {
+) -> (Vec<Hour>, Vec<LitHour>, Multipliers, HourTally) {
     let s = &weather.site;
     let site = spa::Site {
         elevation_m: s.elevation_m,
@@ -103,19 +116,23 @@ pub(super) fn hours(
             .map(|c| c.sky)
             .unwrap_or_default(),
     };
-    // Records in parallel (SPA, the Perez sky and its scaling), each with its own tally.
+    // Records in parallel (SPA, the Perez sky and its scaling), each with its own tally and
+    // its row of the multipliers.
+    let width = layout.indirect_sun;
+    let mut values = vec![0.0; weather.records.len() * width];
     let per: Vec<(Hour, Option<LitHour>, HourTally)> = weather
         .records
         .par_iter()
+        .zip(values.par_chunks_mut(width.max(1)))
         .enumerate()
-        .map(|(i, r)| {
+        .map(|(i, (r, row))| {
             let lit = LitContext {
                 opt,
                 quantity,
                 horizontal: &horizontal,
                 layout,
             };
-            record_hour(r, i, &site, s.time_zone_h, &lit)
+            record_hour(r, i, &site, s.time_zone_h, &lit, row)
         })
         .collect();
     let mut all = Vec::with_capacity(per.len());
@@ -130,16 +147,18 @@ pub(super) fn hours(
         all.push(hour);
         lit.extend(l);
     }
-    (all, lit, tally)
+    (all, lit, Multipliers { width, values }, tally)
 }
 
-/// One record: its hour, its light when daylit, and what it adds to the tally.
+/// One record: its hour, its light when daylit (its multipliers into `row`), and what it
+/// adds to the tally.
 fn record_hour(
     r: &HourRecord,
     i: usize,
     site: &spa::Site,
     time_zone_h: f64,
     cx: &LitContext,
+    row: &mut [f64],
 ) -> (Hour, Option<LitHour>, HourTally) {
     let opt = cx.opt;
     let mut tally = HourTally::default();
@@ -159,7 +178,7 @@ fn record_hour(
     };
     let mut lit = None;
     if pos.elevation_deg > 0.0 {
-        if let Some((l, dh)) = lit_hour(r, i, &pos, cx, &mut tally) {
+        if let Some((l, dh)) = lit_hour(r, i, &pos, cx, &mut tally, row) {
             hour.direct_normal = l.sun.as_ref().map_or(0.0, |s| s.normal_illuminance());
             hour.diffuse_horizontal = dh;
             lit = Some(l);
@@ -280,13 +299,14 @@ fn tally_inversion(
     false
 }
 
-/// The light of a daylit record and its diffuse horizontal value.
+/// The light of a daylit record and its diffuse horizontal value, its multipliers into `row`.
 fn lit_hour(
     r: &HourRecord,
     record: usize,
     pos: &spa::SolarPosition,
     cx: &LitContext,
     tally: &mut HourTally,
+    row: &mut [f64],
 ) -> Option<(LitHour, f64)> {
     let (opt, quantity, horizontal, layout) = (cx.opt, cx.quantity, cx.horizontal, cx.layout);
     let zenith = pos.apparent_zenith_deg;
@@ -304,9 +324,10 @@ fn lit_hour(
     let to_sun = crate::sun_sky::sky::direction(zenith, pos.azimuth_deg);
     let half = HALF_ANGLE_1AU_DEG / pos.distance_au;
     let sun = (dn > 0.0).then(|| SunLight::new(to_sun, half, dn));
-    // The direct grid's node luminances go straight into the hour's multipliers (one
-    // allocation per hour).
-    let mut m = Vec::with_capacity(layout.indirect_sun);
+    // The direct grid's node luminances go straight into the hour's multipliers (a buffer
+    // per thread, copied into the hour's row).
+    let mut m = HOUR_MULTIPLIERS.take();
+    m.clear();
     let sky = (dh > 0.0).then(|| {
         let i0 = r
             .extraterrestrial_dni_w_m2
@@ -332,16 +353,18 @@ fn lit_hour(
         sun,
         sky,
         ground_luminance: opt.ground_reflectance * global / PI,
-        multipliers: Vec::new(),
         sun_multipliers: Vec::new(),
     };
     lit.sun_multipliers = multipliers(&lit, layout, &mut m);
-    lit.multipliers = m;
+    row.copy_from_slice(&m);
+    HOUR_MULTIPLIERS.set(m);
     let dh = if lit.sky.is_some() { dh } else { 0.0 };
     Some((lit, dh))
 }
 
 thread_local! {
+    /// The multipliers of the hour being computed (one buffer per thread, not one per hour).
+    static HOUR_MULTIPLIERS: std::cell::Cell<Vec<f64>> = const { std::cell::Cell::new(Vec::new()) };
     /// The indirect grid's relative sky luminances of the hour being computed (one buffer
     /// per thread, not one per hour).
     static INDIRECT_REL: std::cell::RefCell<Vec<f64>> = const { std::cell::RefCell::new(Vec::new()) };
@@ -378,14 +401,30 @@ fn multipliers(h: &LitHour, layout: &Layout, out: &mut Vec<f64>) -> Vec<(usize, 
 /// `layout.indirect_dirs`, ascending) in its multipliers; the other indirect nodes stay +0.
 /// Only the live nodes (those some patch sees) have coefficients that are not +0, so the
 /// products are the same bits as with the sky at every node (c · L = +0 for c = +0).
-pub(super) fn fill_indirect_sky(lit: &mut [LitHour], layout: &Layout, live: &[usize]) {
+pub(super) fn fill_indirect_sky(
+    lit: &[LitHour],
+    m: &mut Multipliers,
+    layout: &Layout,
+    live: &[usize],
+) {
     if live.is_empty() {
         return;
     }
     let dirs: Vec<DVec3> = live.iter().map(|&k| layout.indirect_dirs[k]).collect();
-    lit.par_iter_mut().for_each(|h| {
-        let Some(sky) = &h.sky else { return };
-        let out = &mut h.multipliers[layout.indirect_sky..layout.ground];
+    // The rows of the lit hours with a sky (`lit` is in record order).
+    let mut rows: Vec<(&Sky, &mut [f64])> = Vec::with_capacity(lit.len());
+    let mut hours = lit
+        .iter()
+        .filter_map(|h| Some((h.record, h.sky.as_ref()?)))
+        .peekable();
+    for (record, row) in m.values.chunks_mut(m.width.max(1)).enumerate() {
+        if let Some(&(_, sky)) = hours.peek().filter(|(r, _)| *r == record) {
+            rows.push((sky, row));
+            hours.next();
+        }
+    }
+    rows.into_par_iter().for_each(|(sky, row)| {
+        let out = &mut row[layout.indirect_sky..layout.ground];
         INDIRECT_REL.with_borrow_mut(|rel| {
             sky.relative_luminances(&dirs, rel);
             for (&k, r) in live.iter().zip(rel.iter()) {

@@ -105,7 +105,69 @@ fn point_estimate(node: &Node, x: DVec3, n: DVec3) -> f64 {
     n.dot(u).max(0.0) * (-node.avec.dot(u)).max(0.0) / (PI * l2)
 }
 
-/// Whether the node's box lies wholly below the horizon of `x` (normal `n`).
+/// Whether the node's box lies wholly below the horizon of `x` (normal `n`): its corner
+/// farthest along `n` does. Each term of the rounded dot product is monotonic in its
+/// coordinate, so that corner's is the largest of the eight corners', bit for bit: the
+/// answer of testing all eight.
 fn below(node: &Node, x: DVec3, n: DVec3) -> bool {
-    node.corners().iter().all(|c| n.dot(*c - x) <= 0.0)
+    let c = DVec3::select(n.cmpge(DVec3::ZERO), node.hi, node.lo);
+    n.dot(c - x) <= 0.0
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The farthest corner's test agrees with all eight corners' on boxes about receivers
+    /// with normals of every sign, including zero components and boxes that the horizon
+    /// cuts or touches.
+    #[test]
+    fn farthest_corner_decides_below_as_all_corners_do() {
+        let (mut below_seen, mut above_seen) = (0, 0);
+        for k in 0..2000u32 {
+            // Coordinates in [−2, 2) m on a 4 mm lattice, scrambled by a multiplicative hash.
+            let f = |s: u32| {
+                let h = k
+                    .wrapping_mul(2_654_435_761)
+                    .wrapping_add(s.wrapping_mul(40_503));
+                f64::from(h % 1000) / 250.0 - 2.0
+            };
+            let lo = DVec3::new(f(1), f(2), f(3));
+            let hi = lo + DVec3::new(f(4).abs(), f(5).abs(), f(6).abs());
+            let n = DVec3::new(f(7).round(), f(8), f(9).round()).normalize_or(DVec3::Z);
+            // Off the box's centre along n, by up to ±4 m; every 7th receiver at its corner.
+            let x = if k % 7 == 0 {
+                lo
+            } else {
+                (lo + hi) / 2.0 + n * 2.0 * f(12) + DVec3::new(f(10), f(11), 0.0) * 0.1
+            };
+            let nd = node(lo, hi);
+            let all = nd.corners().iter().all(|c| n.dot(*c - x) <= 0.0);
+            assert_eq!(below(&nd, x, n), all, "{lo} {hi} {n} {x}");
+            below_seen += usize::from(all);
+            above_seen += usize::from(!all);
+        }
+        assert!(
+            below_seen > 100 && above_seen > 100,
+            "{below_seen} {above_seen}"
+        );
+    }
+
+    /// A leaf node with the box [`lo`, `hi`] (m).
+    fn node(lo: DVec3, hi: DVec3) -> Node {
+        Node {
+            lo,
+            hi,
+            centre: (lo + hi) / 2.0,
+            radius: 0.5 * (hi - lo).length(),
+            area: 1.0,
+            avec: DVec3::Z,
+            normal: None,
+            plane: [0.0; 2],
+            first: 0,
+            last: 1,
+            kids: [super::super::tree::NONE; 2],
+            parent: super::super::tree::NONE,
+        }
+    }
 }

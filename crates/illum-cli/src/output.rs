@@ -314,6 +314,13 @@ pub fn stale_files(
     names
 }
 
+/// Whether `name` in `dir` is a file of an `--out` set of `illum calc` or `illum annual`
+/// (either command's: a directory holding the other command's set is warned about too).
+pub fn is_any_set_file(dir: &Path, name: &str) -> bool {
+    crate::cmd::calc::files::is_set_file(dir, name)
+        || crate::cmd::annual::files::is_set_file(dir, name)
+}
+
 /// The most [`stale_files`] a warning names; the rest are counted.
 const STALE_SHOWN: usize = 6;
 

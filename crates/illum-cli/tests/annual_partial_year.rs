@@ -16,12 +16,12 @@ fn repo(p: &str) -> PathBuf {
 
 /// Golden's EPW, June 1–6 only (144 records), its DATA PERIODS line saying so.
 fn six_days() -> String {
-    cut(6, None)
+    cut(6, 6, None)
 }
 
-/// Golden's EPW, days 1–6 of `month` only (144 records), its DATA PERIODS line saying so,
-/// at the latitude `latitude` (degrees north) when given instead of Golden's 39.74.
-fn cut(month: u32, latitude: Option<&str>) -> String {
+/// Golden's EPW, days 1 to `days` of `month` only (24 records a day), its DATA PERIODS line
+/// saying so, at the latitude `latitude` (degrees north) when given instead of Golden's 39.74.
+fn cut(month: u32, days: u32, latitude: Option<&str>) -> String {
     let epw = std::fs::read_to_string(repo("examples/weather/USA_CO_Golden-NREL.724666_TMY3.epw"))
         .unwrap();
     let mut lines = epw.lines();
@@ -35,14 +35,14 @@ fn cut(month: u32, latitude: Option<&str>) -> String {
     let periods = lines.next().unwrap();
     assert!(periods.starts_with("DATA PERIODS"), "{periods}");
     out.push(format!(
-        "DATA PERIODS,1,1,Data,Saturday, {month}/ 1, {month}/ 6"
+        "DATA PERIODS,1,1,Data,Saturday, {month}/ 1, {month}/ {days}"
     ));
     let june = |l: &&str| {
         let f: Vec<&str> = l.split(',').take(3).collect();
-        f[1] == month.to_string() && (1..=6).contains(&f[2].parse::<u32>().unwrap())
+        f[1] == month.to_string() && (1..=days).contains(&f[2].parse::<u32>().unwrap())
     };
     out.extend(lines.filter(june).map(String::from));
-    assert_eq!(out.len(), 8 + 144);
+    assert_eq!(out.len(), 8 + 24 * days as usize);
     out.join("\n") + "\n"
 }
 
@@ -107,7 +107,7 @@ fn a_partial_year_is_marked_in_the_summary_csv_and_maps() {
         "scale note"
     );
     assert!(
-        svg.contains(">the ASE limit, 250 h, is not below the 60 occupied hours: no sensor can exceed it (no line or tick drawn)</text>"),
+        svg.contains(">the ASE limit, 250 h, cannot be exceeded by any sensor: it is not below the 60 occupied hours (no line or tick drawn)</text>"),
         "limit note"
     );
     assert!(
@@ -128,7 +128,7 @@ fn a_year_without_daylight_blames_the_weather_file_not_the_room() {
     let _ = std::fs::remove_dir_all(&dir);
     std::fs::create_dir_all(&dir).unwrap();
     let epw = dir.join("polar.epw");
-    std::fs::write(&epw, cut(1, Some("80.0"))).unwrap();
+    std::fs::write(&epw, cut(1, 6, Some("80.0"))).unwrap();
     let o = illum(&[
         "annual",
         repo("examples/annual.toml").to_str().unwrap(),
@@ -144,5 +144,38 @@ fn a_year_without_daylight_blames_the_weather_file_not_the_room() {
         "{e}"
     );
     assert!(!e.contains("opening"), "{e}");
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
+/// January at 80° N (744 records, 310 occupied hours, none with the sun up): the occupied
+/// hours alone would allow more than 250 h, but no hour has direct sun, so the ASE map draws
+/// no 250 h line or tick and its note says why, as the warning does.
+#[test]
+fn the_ase_map_draws_no_limit_that_no_sensor_can_reach() {
+    let dir = std::env::temp_dir().join(format!("illum-annual-polar-ase-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&dir);
+    std::fs::create_dir_all(&dir).unwrap();
+    let epw = dir.join("january.epw");
+    std::fs::write(&epw, cut(1, 31, Some("80.0"))).unwrap();
+    let out = dir.join("out");
+    let o = illum(&[
+        "annual",
+        repo("examples/annual.toml").to_str().unwrap(),
+        "--weather",
+        epw.to_str().unwrap(),
+        "--out",
+        out.to_str().unwrap(),
+        "--quiet",
+    ]);
+    let e = stderr(&o);
+    assert!(o.status.success(), "{e}");
+    assert!(e.contains("ASE1000,250h is 0 % whatever the room"), "{e}");
+    let svg = std::fs::read_to_string(out.join("workplane_ase.svg")).unwrap();
+    assert!(
+        svg.contains(">the ASE limit, 250 h, cannot be exceeded by any sensor: too few of the 310 occupied hours have direct normal light above 1000 lx (see the warnings) (no line or tick drawn)</text>"),
+        "limit note"
+    );
+    assert!(!svg.contains(">250 h</text>"), "no 250 h tick");
+    assert!(!svg.contains("(ASE: &gt; 250 h)"), "no limit in the title");
     let _ = std::fs::remove_dir_all(&dir);
 }

@@ -769,6 +769,23 @@ fn out_names_another_runs_files_left_in_the_directory() {
         "{e}"
     );
     assert!(out.join("left.csv").is_file() && out.join("notes.csv").is_file());
+    // The warning is in results.json's `warnings` too, as every warning of the run.
+    let doc: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(out.join("results.json")).unwrap()).unwrap();
+    let warnings = doc["warnings"].as_array().expect("warnings");
+    assert!(
+        warnings
+            .iter()
+            .any(|w| w.as_str().unwrap().contains("3 files of an earlier run")),
+        "{warnings:?}"
+    );
+    // An `illum annual` set's files (NAME_annual.csv, its maps) are named too.
+    std::fs::write(out.join("south_annual.csv"), "x\n").unwrap();
+    std::fs::write(out.join("south_da.png"), "x").unwrap();
+    let o = run("right");
+    let e = stderr(&o);
+    assert!(o.status.success(), "{e}");
+    assert!(e.contains("south_annual.csv, south_da.png"), "{e}");
     let _ = std::fs::remove_dir_all(&d);
 }
 

@@ -294,4 +294,6 @@ fn an_unknown_top_level_key_is_called_a_key() {
         "{e}"
     );
     assert!(!e.contains("[junk]") && !e.contains("unknown table"), "{e}");
+    // `junk` is three letters from `task` out of four: no "did you mean [[task]]?".
+    assert!(!e.contains("did you mean"), "{e}");
 }

@@ -358,3 +358,15 @@ proptest! {
         }
     }
 }
+
+/// 96 dark sensors (every occupied hour below 100 lx): the grid's UDI below 100 lx is exactly
+/// 100 %, not 100.0000000000001 (the mean of 96 equal percentages summed as 100/96 each).
+#[test]
+fn a_dark_grid_is_exactly_100_percent_below_100_lx() {
+    let e = vec![5.0; 96 * 10];
+    let m = HourlyMatrix::new(&e, 96, 10).unwrap();
+    let occ = vec![true; 10];
+    let g = grid_metrics("dark", &m, None, &occ, &Options::default()).unwrap();
+    assert_eq!(g.udi_percent.below_100, 100.0);
+    assert_eq!(g.udi_percent.total(), 100.0);
+}

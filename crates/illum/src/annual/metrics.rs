@@ -663,6 +663,7 @@ pub struct GridTally {
     sda_sensors: usize,
     ase_sensors: usize,
     da_sum: f64,
+    /// The counted sensors' UDI percentages summed (divided by `sensors` at the end).
     udi: UdiPercent,
 }
 
@@ -718,7 +719,6 @@ impl GridTally {
             .map(|d| hours_above(d, occupied, o.ase_threshold_lx))
             .transpose()?;
         let sun = direct.map(|d| hours_above(d, occupied, 0.0)).transpose()?;
-        let per = self.sensors as f64;
         let mut out = Vec::with_capacity(total.sensors);
         for s in 0..total.sensors {
             let da = 100.0 * da_hours[s] as f64 / n as f64;
@@ -731,11 +731,13 @@ impl GridTally {
                     self.ase_sensors += usize::from(a[s] as f64 > o.ase_hours);
                 }
                 self.da_sum += da;
+                // Summed here, divided once at the end: a grid whose every sensor is
+                // 100 % in a bin reads 100 %, not 100.0000000000001.
                 let u = &udi[s];
-                self.udi.below_100 += u.below_100 / per;
-                self.udi.from_100_to_300 += u.from_100_to_300 / per;
-                self.udi.from_300_to_3000 += u.from_300_to_3000 / per;
-                self.udi.above_3000 += u.above_3000 / per;
+                self.udi.below_100 += u.below_100;
+                self.udi.from_100_to_300 += u.from_100_to_300;
+                self.udi.from_300_to_3000 += u.from_300_to_3000;
+                self.udi.above_3000 += u.above_3000;
             }
             out.push(SensorMetrics {
                 da_percent: da,
@@ -804,7 +806,12 @@ impl GridTally {
                 .with_direct
                 .then(|| 100.0 * self.ase_sensors as f64 / n),
             mean_da_percent: self.da_sum / n,
-            udi_percent: self.udi,
+            udi_percent: UdiPercent {
+                below_100: self.udi.below_100 / n,
+                from_100_to_300: self.udi.from_100_to_300 / n,
+                from_300_to_3000: self.udi.from_300_to_3000 / n,
+                above_3000: self.udi.above_3000 / n,
+            },
             occupied_hours: self.occupied_hours,
             options: self.options,
             sensors,

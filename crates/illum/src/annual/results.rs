@@ -100,6 +100,12 @@ pub struct AnnualResults {
     pub points: Vec<PointResults>,
     /// Notes.
     pub warnings: Vec<String>,
+    /// Whether a sensor can exceed `ase_hours` at all: more than `ase_hours` occupied hours
+    /// have direct normal light above `ase_threshold_lx` ([`ase_unreachable`] gives the
+    /// warning when not). Not in results.json (the warning is); the ASE map draws its limit
+    /// only when true.
+    #[serde(skip)]
+    pub ase_reachable: bool,
 }
 
 /// EN 17037's "daylight hours": half of the year's hours, 4380 of 8760, taken as the half
@@ -409,12 +415,10 @@ impl<'a> Gather<'a> {
                 });
             }
         }
+        let unreachable = ase_unreachable(p.hours(), &p.options().metrics, p.quantity().unit());
+        let ase_reachable = unreachable.is_none();
         if grids.iter().any(|g| g.metrics.ase_percent.is_some()) {
-            warnings.extend(ase_unreachable(
-                p.hours(),
-                &p.options().metrics,
-                p.quantity().unit(),
-            ));
+            warnings.extend(unreachable);
         }
         Ok(AnnualResults {
             scene: scene_name.to_string(),
@@ -432,6 +436,7 @@ impl<'a> Gather<'a> {
             grids,
             points,
             warnings,
+            ase_reachable,
         })
     }
 }

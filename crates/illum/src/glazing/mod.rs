@@ -48,7 +48,7 @@ pub struct Glazing {
 
 /// A transmittance that is not in (0, 1].
 #[derive(Clone, Copy, Debug, PartialEq, thiserror::Error)]
-#[error("a glazing transmittance must be above 0 and at most 1, not {0}")]
+#[error("a glazing transmittance must be above 0 and at most 1, not {}", crate::units::format_number(*.0))]
 pub struct GlazingError(pub f64);
 
 impl Glazing {
@@ -398,6 +398,19 @@ mod tests {
     use super::*;
 
     /// The slab formula at normal incidence: (1 − r)/(1 + r), r = ((n − 1)/(n + 1))².
+    /// A huge transmittance is printed as written (1e300), not as a 301-digit integer.
+    #[test]
+    fn a_bad_transmittance_is_printed_in_its_shortest_form() {
+        assert_eq!(
+            Glazing::new(1e300).unwrap_err().to_string(),
+            "a glazing transmittance must be above 0 and at most 1, not 1e300"
+        );
+        assert!(Glazing::new(1.5)
+            .unwrap_err()
+            .to_string()
+            .ends_with("not 1.5"));
+    }
+
     #[test]
     fn normal_incidence_matches_the_closed_form() {
         let r = ((GLASS_INDEX - 1.0) / (GLASS_INDEX + 1.0)).powi(2);

@@ -162,7 +162,8 @@ pub(crate) fn alias(name: &str) -> Option<&'static str> {
 }
 
 /// The allowed key a user most probably meant by `name`: a known other name for it, else the
-/// nearest by edit distance (at most 3 edits, or one is a prefix of the other).
+/// nearest by edit distance (at most 3 edits and at most half the key's length — `junk` is
+/// not a typo of `task` — or one is a prefix of the other).
 pub(crate) fn suggest<'k>(name: &str, allowed: &[&'k str]) -> Option<&'k str> {
     let lower = name.to_ascii_lowercase();
     if let Some(k) = ALIASES
@@ -175,7 +176,9 @@ pub(crate) fn suggest<'k>(name: &str, allowed: &[&'k str]) -> Option<&'k str> {
     allowed
         .iter()
         .map(|a| (edit_distance(&lower, a), *a))
-        .filter(|(d, a)| (*d <= 3 && *d < a.len()) || a.starts_with(&lower) || lower.starts_with(a))
+        .filter(|(d, a)| {
+            (*d <= 3 && 2 * *d <= a.len()) || a.starts_with(&lower) || lower.starts_with(a)
+        })
         .min()
         .map(|(_, a)| a)
 }

@@ -68,13 +68,22 @@ fn partial_note(hours: usize) -> String {
     )
 }
 
-/// The ASE map's note when its limit (`ase_hours`) is not below the scale's `top` (the
-/// occupied hours): no line or tick is drawn, and a second line says why.
-fn unreachable_note(scale_note: &str, o: &illum::annual::Options, top: f64) -> String {
+/// The ASE map's note when no sensor can exceed its limit (`ase_hours`): no line or tick is
+/// drawn, and a second line says why (`unit`: the scene's, "lx" or "W/m2") — the limit is not below the scale's `top` (the
+/// occupied hours), or too few occupied hours have direct sun above the threshold.
+fn unreachable_note(scale_note: &str, o: &illum::annual::Options, top: f64, unit: &str) -> String {
+    let why = if o.ase_hours < top {
+        format!(
+            "too few of the {} occupied hours have direct normal light above {} {unit} (see the warnings)",
+            fixed(top, 0),
+            format_number(o.ase_threshold_lx)
+        )
+    } else {
+        format!("it is not below the {} occupied hours", fixed(top, 0))
+    };
     format!(
-        "{scale_note}\nthe ASE limit, {} h, is not below the {} occupied hours: no sensor can exceed it (no line or tick drawn)",
+        "{scale_note}\nthe ASE limit, {} h, cannot be exceeded by any sensor: {why} (no line or tick drawn)",
         fixed(o.ase_hours, 0),
-        fixed(top, 0)
     )
 }
 
@@ -363,12 +372,12 @@ pub fn write_out(
                 let w = &results.weather;
                 let (top, mut note) = map_scale(u, w.occupied_hours, w.hours);
                 let o_m = &results.options.metrics;
-                let reachable = o_m.ase_hours < top;
+                let reachable = o_m.ase_hours < top && results.ase_reachable;
                 let what = map_title(suffix, what, o_m, unit, (w.hours, reachable));
                 let title = format!("{} — {what}, mean {} {u}", g.name, fixed(mean, 1));
                 let mark = (suffix == "ase" && reachable).then(|| ase_mark(shown, o_m));
                 if suffix == "ase" && !reachable {
-                    note = unreachable_note(&note, o_m, top);
+                    note = unreachable_note(&note, o_m, top, unit);
                 }
                 if !partial_year(w.hours).is_empty() {
                     note = format!("{}\n{note}", partial_note(w.hours));

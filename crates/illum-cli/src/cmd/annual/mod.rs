@@ -2,7 +2,7 @@
 //! `illum::annual`; this command reads the files, shows progress, prints the summary per grid
 //! and point, and writes the files (`files.rs`).
 
-mod files;
+pub(crate) mod files;
 mod glazing;
 mod npy;
 pub(crate) mod summary;
@@ -71,6 +71,8 @@ pub fn run(a: &AnnualArgs) -> CliResult {
         }
         output::check_output_file(Path::new(f), a.force, &inputs)?;
     }
+    // The warning about an earlier run's files in `--out`, also kept in the results.
+    let mut stale_warning = None;
     if let Some(dir) = &a.out {
         output::check_output_dir(dir, &inputs)?;
         if dir.is_dir() {
@@ -78,9 +80,10 @@ pub fn run(a: &AnnualArgs) -> CliResult {
             for name in &names {
                 output::check_output_file(&dir.join(name), true, &inputs)?;
             }
-            let stale = output::stale_files(dir, &names, &files::is_set_file);
-            if let Some(w) = output::stale_warning(dir, &stale) {
-                stderr_line!("illum: warning: {}", illum::io::printable(&w));
+            let stale = output::stale_files(dir, &names, &output::is_any_set_file);
+            stale_warning = output::stale_warning(dir, &stale);
+            if let Some(w) = &stale_warning {
+                stderr_line!("illum: warning: {}", illum::io::printable(w));
             }
         }
     }
@@ -118,7 +121,8 @@ pub fn run(a: &AnnualArgs) -> CliResult {
             Ok((p, r, matrices))
         });
     bar.finish();
-    let (prepared, results, matrices) = computed?;
+    let (prepared, mut results, matrices) = computed?;
+    results.warnings.extend(stale_warning);
     let json_text =
         serde_json::to_string(&results).map_err(|e| CliError::input(e.to_string()))? + "\n";
     if a.json.as_deref() != Some("-") {

@@ -352,6 +352,7 @@ mod tests {
             }],
             points: Vec::new(),
             warnings: Vec::new(),
+            ase_reachable: true,
         }
     }
 

@@ -73,6 +73,8 @@ pub fn run(a: &CalcArgs) -> CliResult {
         }
         output::check_output_file(Path::new(f), a.force, &inputs)?;
     }
+    // The warning about an earlier run's files in `--out`, also kept in the results.
+    let mut stale_warning = None;
     if let Some(dir) = &a.out {
         output::check_output_dir(dir, &inputs)?;
         if dir.is_dir() {
@@ -80,9 +82,10 @@ pub fn run(a: &CalcArgs) -> CliResult {
             for name in &names {
                 output::check_output_file(&dir.join(name), true, &inputs)?;
             }
-            let stale = output::stale_files(dir, &names, &files::is_set_file);
-            if let Some(w) = output::stale_warning(dir, &stale) {
-                stderr_line!("illum: warning: {}", illum::io::printable(&w));
+            let stale = output::stale_files(dir, &names, &output::is_any_set_file);
+            stale_warning = output::stale_warning(dir, &stale);
+            if let Some(w) = &stale_warning {
+                stderr_line!("illum: warning: {}", illum::io::printable(w));
             }
         }
     }
@@ -93,6 +96,7 @@ pub fn run(a: &CalcArgs) -> CliResult {
     });
     bar.finish();
     let (prepared, mut results) = computed.map_err(calc_error)?;
+    results.warnings.extend(stale_warning);
     // The document is formatted only when something writes it (formatting a large grid's
     // values is a noticeable part of a run).
     // `--json FILE` alone: the same bytes, the values formatted in parallel (`json`).

@@ -65,10 +65,11 @@ fn a_partial_year_is_marked_in_the_summary_csv_and_maps() {
     ]);
     let (t, e) = (stdout(&o), stderr(&o));
     assert!(o.status.success(), "{e}");
-    assert!(t.contains("(a partial year: 144 of 8760 hours)"), "{t}");
     let header = t.lines().next().unwrap();
     assert!(
-        header.starts_with("side-lit office — daylight over 144 hours (6 days) (a partial year: 144 of 8760 hours), Denver"),
+        header.starts_with(
+            "side-lit office — daylight over a partial year, 144 of 8760 hours (6 days), Denver"
+        ),
         "{header}"
     );
     assert!(!t.contains("annual daylight"), "{t}");

@@ -363,7 +363,7 @@ fn overlay(
             let pts: Vec<(f64, f64)> = m.outline.iter().map(|&(u, v)| (x(u), y(v))).collect();
             svg.polygon(&pts, "none", Some(PALETTE[1]), 1.8);
             // An opening smaller than the marker gets the marker too, to be seen.
-            if extent(&pts) >= 12.0 {
+            if !point_marked(m, l) {
                 continue;
             }
         }
@@ -387,17 +387,27 @@ fn title_px(title: &str, width: f64) -> f64 {
     }
 }
 
-/// The legend's words for the lights drawn on a plan, only the kinds it has (as
-/// [`overlay`] draws them): "lights: outlines of luminous areas, thick lines: linear
+/// Whether [`overlay`] draws the marker `m` as ⊕ on the layout `l`: a point-like light, or
+/// a luminous area under 12 px across (its outline too small to be seen alone).
+fn point_marked(m: &PlanMarker, l: &Layout) -> bool {
+    if m.line.len() >= 2 {
+        return false;
+    }
+    m.outline.len() < 3 || {
+        let pts: Vec<(f64, f64)> = m.outline.iter().map(|&(u, v)| (l.x(u), l.y(v))).collect();
+        extent(&pts) < 12.0
+    }
+}
+
+/// The legend's words for the lights drawn on a plan of layout `l`, only the kinds it has
+/// (as [`overlay`] draws them): "lights: outlines of luminous areas, thick lines: linear
 /// lights, ⊕ point-like"; empty without markers.
-fn lights_legend(markers: &[PlanMarker]) -> String {
+fn lights_legend(markers: &[PlanMarker], l: &Layout) -> String {
     let linear = markers.iter().any(|m| m.line.len() >= 2);
     let area = markers
         .iter()
         .any(|m| m.line.len() < 2 && m.outline.len() >= 3);
-    let point = markers
-        .iter()
-        .any(|m| m.line.len() < 2 && m.outline.len() < 3);
+    let point = markers.iter().any(|m| point_marked(m, l));
     let parts: Vec<&str> = [
         (area, "outlines of luminous areas"),
         (linear, "thick lines: linear lights"),
@@ -498,7 +508,7 @@ pub fn isolux_svg(
     } else {
         "; grey outlines: surfaces"
     };
-    let lights = match lights_legend(markers) {
+    let lights = match lights_legend(markers, &l) {
         l if l.is_empty() => l,
         l => format!("; {l}"),
     };
@@ -758,7 +768,7 @@ fn false_colour_with(
     } else {
         "white outlines: surfaces; "
     };
-    let lights = lights_legend(markers);
+    let lights = lights_legend(markers, &l);
     let mut lines = vec![
         format!("{surfaces}{lights}")
             .trim_end_matches("; ")
@@ -997,6 +1007,18 @@ mod tests {
         let svg = isolux_svg(&f, "t", "lx", &point, &[]).unwrap();
         assert!(svg.contains("lights: ⊕ point-like"), "point");
         assert!(!svg.contains("luminous areas"), "no area drawn");
+        // A luminous area 2 cm across on a 2 m plan is drawn with ⊕ too: the legend says so.
+        let tiny = [marker(vec![
+            (1.0, 1.0),
+            (1.02, 1.0),
+            (1.02, 1.02),
+            (1.0, 1.02),
+        ])];
+        let svg = isolux_svg(&f, "t", "lx", &tiny, &[]).unwrap();
+        assert!(
+            svg.contains("lights: outlines of luminous areas, ⊕ point-like"),
+            "a tiny area is marked ⊕"
+        );
     }
 
     /// A masked corner (an L-shaped room's missing part, here at 1000) sets neither the

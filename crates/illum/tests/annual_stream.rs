@@ -136,6 +136,7 @@ fn en17037_needs_a_year_with_daylight() {
         hours,
         daylit_hours,
         occupied_hours: 0,
+        lit_hours: daylit_hours,
     };
     assert_eq!(annual::en17037_not_assessed(&w(8760, 1)), None);
     let day = annual::en17037_not_assessed(&w(24, 0)).unwrap();
@@ -148,6 +149,24 @@ fn en17037_needs_a_year_with_daylight() {
         dark,
         "none of the weather file's 8760 records has daylight (the sun up and light in the file)"
     );
+    // The sun up in 4437 records but the file's light 0 in all of them: not assessed either,
+    // and the weather file is blamed, not the room.
+    let zeros = annual::WeatherSummary {
+        lit_hours: 0,
+        ..w(8760, 4437)
+    };
+    assert_eq!(
+        annual::en17037_not_assessed(&zeros).as_deref(),
+        Some(dark.as_str())
+    );
+    let blame = annual::no_daylight_warning(&zeros).expect("a file of zeros is warned about");
+    assert!(
+        blame.starts_with(
+            "no light in the weather file: in all its 4437 hours (184.9 days) with the sun up"
+        ),
+        "{blame}"
+    );
+    assert_eq!(annual::no_daylight_warning(&w(8760, 4437)), None);
 }
 
 #[test]

@@ -109,3 +109,18 @@ fn the_light_that_overflows_is_named_not_the_nearest() {
         "the distance as written"
     );
 }
+
+/// A cylindrical grid's receiver 1e-160 m beside a point light in the grid's plane: the
+/// planar illuminance there is finite (0), the cylindrical one is not. The message names the
+/// light and its distance, not "not attributable … please report this".
+#[test]
+fn a_cylindrical_receiver_beside_a_light_names_it() {
+    let text = "[[light]]\nname = \"lamp\"\ntype = \"point\"\nposition = [1e-160, 0, 0]\nintensity_cd = 1000\n\n[[grid]]\nname = \"cyl\"\nkind = \"cylindrical\"\ncorner = [-0.5, -0.5, 0]\nedge1 = [1, 0, 0]\nedge2 = [0, 1, 0]\npoints = [1, 1]\n";
+    let dir = Path::new(env!("CARGO_MANIFEST_DIR"));
+    let scene = illum::scene::parse(text, &dir.join("t.toml"), dir).unwrap();
+    let e = illum::calc::run(&scene, &illum::calc::Options::default())
+        .unwrap_err()
+        .to_string();
+    assert!(e.contains("m from light 'lamp'"), "{e}");
+    assert!(!e.contains("please report"), "{e}");
+}

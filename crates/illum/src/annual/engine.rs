@@ -211,6 +211,10 @@ pub fn prepare(
         hours: hours.len(),
         daylit_hours: lit.len(),
         occupied_hours: hours.iter().filter(|h| h.occupied).count(),
+        lit_hours: lit
+            .iter()
+            .filter(|h| h.sun.is_some() || h.sky.is_some())
+            .count(),
     };
     let mut prepared = AnnualPrepared {
         sensors,

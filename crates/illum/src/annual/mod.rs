@@ -63,7 +63,7 @@ pub use metrics::{
 pub use options::SKY_RINGS_COSTLY;
 pub use options::{AnnualOptions, EfficacySource, PatchPoints, Shading, SUN_RINGS_COSTLY};
 pub use results::{
-    ase_unreachable, covered, dark_grid_warning, en17037_not_assessed, excluded_warnings,
+    ase_unreachable, covered, dark_grid_warning, days, en17037_not_assessed, excluded_warnings,
     no_daylight_warning, partial_year_warning, LEAP_YEAR_HOURS, YEAR_HOURS,
 };
 pub use results::{

@@ -28,6 +28,11 @@ pub struct WeatherSummary {
     pub daylit_hours: usize,
     /// Occupied hours.
     pub occupied_hours: usize,
+    /// Daylit hours in which the file gives light (direct normal or diffuse horizontal above
+    /// 0 after the efficacy): 0 for a file of zeros, whose room is then not blamed. Not in
+    /// results.json.
+    #[serde(skip)]
+    pub lit_hours: usize,
 }
 
 /// A grid's results: the metrics and the EN 17037 level reached.
@@ -398,7 +403,7 @@ impl<'a> Gather<'a> {
                 warnings.extend(dark_grid_warning(
                     &metrics,
                     occupied,
-                    p.weather_summary.daylit_hours,
+                    p.weather_summary.lit_hours,
                 ));
                 grids.push(GridResults {
                     metrics,
@@ -538,7 +543,7 @@ pub fn en17037_not_assessed(w: &WeatherSummary) -> Option<String> {
             "the weather file covers {}, not a year: the standard's daylight hours are half of a year's {YEAR_HOURS} records",
             covered(w.hours)
         ))
-    } else if w.daylit_hours == 0 {
+    } else if w.daylit_hours == 0 || w.lit_hours == 0 {
         Some(format!(
             "none of the weather file's {} records has daylight (the sun up and light in the file)",
             w.hours
@@ -551,11 +556,11 @@ pub fn en17037_not_assessed(w: &WeatherSummary) -> Option<String> {
 /// The warning for a grid none of whose sensors gets any light in the occupied hours
 /// (`occupied` of them), probably a mistake: no opening or pane lets the sky in, or the
 /// grid lies outside the room it was meant for. `None` when the weather has no daylit
-/// record at all (`daylit_hours` 0): then the weather file is the cause, not the scene
-/// ([`no_daylight_warning`]).
-pub fn dark_grid_warning(m: &GridMetrics, occupied: usize, daylit_hours: usize) -> Option<String> {
+/// record with light at all (`lit_hours` 0, [`WeatherSummary::lit_hours`]): then the
+/// weather file is the cause, not the scene ([`no_daylight_warning`]).
+pub fn dark_grid_warning(m: &GridMetrics, occupied: usize, lit_hours: usize) -> Option<String> {
     let dark = !m.sensors.is_empty() && m.sensors.iter().all(|s| s.mean_lx == 0.0);
-    (dark && occupied > 0 && daylit_hours > 0).then(|| {
+    (dark && occupied > 0 && lit_hours > 0).then(|| {
         format!(
             "grid '{}': none of its {} sensors gets any daylight in the {occupied} occupied hours (0 lx throughout): does the room have an opening or a pane (`tau`) toward the sky?",
             m.name,
@@ -569,16 +574,23 @@ pub fn dark_grid_warning(m: &GridMetrics, occupied: usize, daylit_hours: usize) 
 /// night): every sensor reads 0 throughout whatever the scene. `None` when a record is
 /// daylit, or the file has none.
 pub fn no_daylight_warning(w: &WeatherSummary) -> Option<String> {
-    (w.daylit_hours == 0 && w.hours > 0).then(|| {
-        format!(
+    if w.hours == 0 {
+        None
+    } else if w.daylit_hours == 0 {
+        Some(format!(
             "no daylit record in the weather file: in all its {} the sun is below the horizon or the file gives no light, so every sensor reads 0 throughout, whatever the scene; check the weather file (its site, its period: a polar winter, a night-time cut)",
             covered(w.hours)
-        )
-    })
+        ))
+    } else {
+        (w.lit_hours == 0).then(|| format!(
+            "no light in the weather file: in all its {} with the sun up its direct normal and diffuse horizontal light are 0, so every sensor reads 0 throughout, whatever the scene; check the weather file's radiation columns (or, with [annual] efficacy = \"weather\", its illuminance columns)",
+            covered(w.daylit_hours)
+        ))
+    }
 }
 
 /// The span of `hours` in days, with its unit: "1 day", "6 days", "0.5 days".
-fn days(hours: usize) -> String {
+pub fn days(hours: usize) -> String {
     if hours % 24 == 0 {
         crate::units::count(hours / 24, "day", "days")
     } else {

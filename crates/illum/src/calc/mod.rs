@@ -393,7 +393,15 @@ pub fn not_finite_cause(scene: &Scene, r: Receiver) -> String {
     if let Some(&(l, v)) = values.iter().find(|(_, v)| !v.is_finite()) {
         let others = match bad.len() {
             1 => String::new(),
-            n => format!(" (and {} more: {})", n - 1, bad[1..].join(", ")),
+            n => format!(
+                " (and {} more: {})",
+                n - 1,
+                bad[1..]
+                    .iter()
+                    .map(|b| format!("'{}'", crate::io::printable(b)))
+                    .collect::<Vec<_>>()
+                    .join(", ")
+            ),
         };
         let d = l.light.position().map(|q| distance(q, p));
         return match d {
@@ -410,6 +418,20 @@ pub fn not_finite_cause(scene: &Scene, r: Receiver) -> String {
         };
     }
     let sum: f64 = values.iter().map(|(_, v)| v).sum();
+    // A light at a distance whose square underflows: its planar illuminance may be finite
+    // (0 in the grid's plane) while a cylindrical or other kind of value is not.
+    let nearest = values
+        .iter()
+        .filter_map(|(l, _)| l.light.position().map(|q| (distance(q, p), *l)))
+        .filter(|(d, _)| *d < OVERFLOW_DISTANCE_M)
+        .min_by(|a, b| a.0.total_cmp(&b.0));
+    if let Some((d, l)) = nearest {
+        return format!(
+            "the receiver at {at} is {} m from light '{}': a quantity there divided by the distance² is beyond the largest number a double holds (1.8e308); move the receiver or the light",
+            fmt(d),
+            l.name
+        );
+    }
     match values.iter().max_by(|a, b| a.1.total_cmp(&b.1)) {
         Some((l, v)) if !sum.is_finite() => format!(
             "at the receiver {at}: the lights' direct illuminances are each finite but add up beyond the largest number a double holds (1.8e308); the largest is light '{}'s, {}; lower the emissions",

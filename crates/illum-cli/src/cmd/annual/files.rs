@@ -89,7 +89,7 @@ fn unreachable_note(scale_note: &str, o: &illum::annual::Options, top: f64, unit
 
 /// A map's title with the thresholds it was computed for (a picture read on its own):
 /// "daylight autonomy DA300", "hours of direct sun above 1000 lx (ASE: > 250 h)". The ASE
-/// map of a partial year (`hours` records) says the period instead of "annual", and names
+/// map of a partial year or of more than a year (`hours` records) says the period, and names
 /// the ASE limit only when `reachable` (below the occupied hours).
 fn map_title(
     suffix: &str,
@@ -105,7 +105,7 @@ fn map_title(
                 "hours of direct sun above {} {unit}",
                 fixed(o.ase_threshold_lx, 0)
             );
-            if !partial_year(hours).is_empty() {
+            if !partial_year(hours).is_empty() || hours > illum::annual::LEAP_YEAR_HOURS {
                 t = format!("{t} over {}", illum::annual::covered(hours));
             }
             if reachable {

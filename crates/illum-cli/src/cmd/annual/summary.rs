@@ -20,7 +20,7 @@ fn signed_angle(deg: f64, positive: char, negative: char) -> String {
 }
 
 /// The mark of a weather file of fewer than a year's records, for the header, the CSVs' and
-/// the maps' titles: " (a partial year: 144 of 8760 hours)"; empty for a year.
+/// the maps' notes: " (a partial year: 144 of 8760 hours)"; empty for a year.
 pub(super) fn partial_year(hours: usize) -> String {
     if hours < YEAR_HOURS {
         format!(" (a partial year: {hours} of {YEAR_HOURS} hours)")
@@ -30,12 +30,17 @@ pub(super) fn partial_year(hours: usize) -> String {
 }
 
 /// What the header calls the run: "annual daylight" over a year's records (a leap year's
-/// too), "daylight over 144 hours (6 days) (a partial year: 144 of 8760 hours)" over fewer,
+/// too), "daylight over a partial year, 144 of 8760 hours (6 days)" over fewer,
 /// "daylight over 17520 hours (730 days), more than a year" over more.
 fn period(hours: usize) -> String {
     let covered = illum::annual::covered(hours);
     if hours < YEAR_HOURS {
-        format!("daylight over {covered}{}", partial_year(hours))
+        // The days as `covered` gives them: from 12 hours on.
+        let days = match hours {
+            0..12 => String::new(),
+            _ => format!(" ({})", illum::annual::days(hours)),
+        };
+        format!("daylight over a partial year, {hours} of {YEAR_HOURS} hours{days}")
     } else if hours > illum::annual::LEAP_YEAR_HOURS {
         format!("daylight over {covered}, more than a year")
     } else {
@@ -324,6 +329,7 @@ mod tests {
                 hours,
                 daylit_hours: hours / 2,
                 occupied_hours: hours * 10 / 24,
+                lit_hours: hours / 2,
             },
             options: AnnualOptions::default(),
             discretisation: Discretisation {
@@ -361,7 +367,10 @@ mod tests {
     #[test]
     fn a_partial_year_is_flagged_in_the_header() {
         let t = summary(&result("Golden", 144, 0.0, Vec::new()), &[]);
-        assert!(t.contains("(a partial year: 144 of 8760 hours)"), "{t}");
+        assert!(
+            t.contains("daylight over a partial year, 144 of 8760 hours (6 days), "),
+            "{t}"
+        );
         let t = summary(&result("Golden", 8760, 0.0, Vec::new()), &[]);
         assert!(!t.contains("partial"), "{t}");
     }

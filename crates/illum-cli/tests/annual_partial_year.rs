@@ -108,7 +108,7 @@ fn a_partial_year_is_marked_in_the_summary_csv_and_maps() {
         "scale note"
     );
     assert!(
-        svg.contains(">the ASE limit, 250 h, cannot be exceeded by any sensor: it is not below the 60 occupied hours (no line or tick drawn)</text>"),
+        svg.contains(">the ASE limit, 250 h, is not below the 60 occupied hours: not drawn</text>"),
         "limit note"
     );
     assert!(
@@ -173,7 +173,7 @@ fn the_ase_map_draws_no_limit_that_no_sensor_can_reach() {
     assert!(e.contains("ASE1000,250h is 0 % whatever the room"), "{e}");
     let svg = std::fs::read_to_string(out.join("workplane_ase.svg")).unwrap();
     assert!(
-        svg.contains(">the ASE limit, 250 h, cannot be exceeded by any sensor: too few of the 310 occupied hours have direct normal light above 1000 lx (see the warnings) (no line or tick drawn)</text>"),
+        svg.contains(">the ASE limit, 250 h, is out of reach (too few hours of direct sun &gt; 1000 lx): not drawn</text>"),
         "limit note"
     );
     assert!(!svg.contains(">250 h</text>"), "no 250 h tick");

@@ -72,19 +72,19 @@ fn partial_note(hours: usize) -> String {
 /// drawn, and a second line says why (`unit`: the scene's, "lx" or "W/m2") — the limit is not below the scale's `top` (the
 /// occupied hours), or too few occupied hours have direct sun above the threshold.
 fn unreachable_note(scale_note: &str, o: &illum::annual::Options, top: f64, unit: &str) -> String {
+    let limit = fixed(o.ase_hours, 0);
     let why = if o.ase_hours < top {
         format!(
-            "too few of the {} occupied hours have direct normal light above {} {unit} (see the warnings)",
-            fixed(top, 0),
+            "is out of reach (too few hours of direct sun > {} {unit}): not drawn",
             format_number(o.ase_threshold_lx)
         )
     } else {
-        format!("it is not below the {} occupied hours", fixed(top, 0))
+        format!(
+            "is not below the {} occupied hours: not drawn",
+            fixed(top, 0)
+        )
     };
-    format!(
-        "{scale_note}\nthe ASE limit, {} h, cannot be exceeded by any sensor: {why} (no line or tick drawn)",
-        fixed(o.ase_hours, 0),
-    )
+    format!("{scale_note}\nthe ASE limit, {limit} h, {why}")
 }
 
 /// A map's title with the thresholds it was computed for (a picture read on its own):

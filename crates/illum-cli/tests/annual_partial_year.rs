@@ -46,23 +46,34 @@ fn cut(month: u32, days: u32, latitude: Option<&str>) -> String {
     out.join("\n") + "\n"
 }
 
-#[test]
-fn a_partial_year_is_marked_in_the_summary_csv_and_maps() {
-    let dir = std::env::temp_dir().join(format!("illum-annual-partial-{}", std::process::id()));
+/// `illum annual examples/annual.toml --weather EPW --quiet [--out DIR/out]` on the weather
+/// `epw_text`, written as `name` in a fresh temporary directory `tag`: the run's output and
+/// the directory (removed by the caller).
+fn run_annual(tag: &str, name: &str, epw_text: &str, out: bool) -> (std::process::Output, PathBuf) {
+    let dir = std::env::temp_dir().join(format!("illum-annual-{tag}-{}", std::process::id()));
     let _ = std::fs::remove_dir_all(&dir);
     std::fs::create_dir_all(&dir).unwrap();
-    let epw = dir.join("june.epw");
-    std::fs::write(&epw, six_days()).unwrap();
-    let out = dir.join("out");
-    let o = illum(&[
+    let epw = dir.join(name);
+    std::fs::write(&epw, epw_text).unwrap();
+    let scene = repo("examples/annual.toml");
+    let out_dir = dir.join("out");
+    let mut args = vec![
         "annual",
-        repo("examples/annual.toml").to_str().unwrap(),
+        scene.to_str().unwrap(),
         "--weather",
         epw.to_str().unwrap(),
-        "--out",
-        out.to_str().unwrap(),
         "--quiet",
-    ]);
+    ];
+    if out {
+        args.extend(["--out", out_dir.to_str().unwrap()]);
+    }
+    (illum(&args), dir)
+}
+
+#[test]
+fn a_partial_year_is_marked_in_the_summary_csv_and_maps() {
+    let (o, dir) = run_annual("partial", "june.epw", &six_days(), true);
+    let out = dir.join("out");
     let (t, e) = (stdout(&o), stderr(&o));
     assert!(o.status.success(), "{e}");
     let header = t.lines().next().unwrap();
@@ -125,18 +136,7 @@ fn a_partial_year_is_marked_in_the_summary_csv_and_maps() {
 /// the weather file, and no grid gets the "does the room have an opening" hint.
 #[test]
 fn a_year_without_daylight_blames_the_weather_file_not_the_room() {
-    let dir = std::env::temp_dir().join(format!("illum-annual-polar-{}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&dir);
-    std::fs::create_dir_all(&dir).unwrap();
-    let epw = dir.join("polar.epw");
-    std::fs::write(&epw, cut(1, 6, Some("80.0"))).unwrap();
-    let o = illum(&[
-        "annual",
-        repo("examples/annual.toml").to_str().unwrap(),
-        "--weather",
-        epw.to_str().unwrap(),
-        "--quiet",
-    ]);
+    let (o, dir) = run_annual("polar", "polar.epw", &cut(1, 6, Some("80.0")), false);
     let (t, e) = (stdout(&o), stderr(&o));
     assert!(o.status.success(), "{e}");
     assert!(t.contains(": 144 hours, 0 daylit,"), "{t}");
@@ -153,21 +153,8 @@ fn a_year_without_daylight_blames_the_weather_file_not_the_room() {
 /// no 250 h line or tick and its note says why, as the warning does.
 #[test]
 fn the_ase_map_draws_no_limit_that_no_sensor_can_reach() {
-    let dir = std::env::temp_dir().join(format!("illum-annual-polar-ase-{}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&dir);
-    std::fs::create_dir_all(&dir).unwrap();
-    let epw = dir.join("january.epw");
-    std::fs::write(&epw, cut(1, 31, Some("80.0"))).unwrap();
+    let (o, dir) = run_annual("polar-ase", "january.epw", &cut(1, 31, Some("80.0")), true);
     let out = dir.join("out");
-    let o = illum(&[
-        "annual",
-        repo("examples/annual.toml").to_str().unwrap(),
-        "--weather",
-        epw.to_str().unwrap(),
-        "--out",
-        out.to_str().unwrap(),
-        "--quiet",
-    ]);
     let e = stderr(&o);
     assert!(o.status.success(), "{e}");
     assert!(e.contains("ASE1000,250h is 0 % whatever the room"), "{e}");

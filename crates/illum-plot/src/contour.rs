@@ -376,6 +376,17 @@ fn overlay(
 /// The least margin, px, between a plan's title and the picture's sides.
 const TITLE_MARGIN: f64 = 12.0;
 
+/// A plan's title, centred at the top of a picture `width` px wide, in [`title_px`].
+fn plan_title(svg: &mut Svg, title: &str, width: f64) {
+    svg.bold_text(
+        width / 2.0,
+        30.0,
+        title,
+        title_px(title, width),
+        Anchor::Middle,
+    );
+}
+
 /// The title's font size, px: [`TITLE_PX`], or smaller for a title that would not fit in
 /// `width` px with [`TITLE_MARGIN`] each side (a long grid name: the title was clipped at
 /// both ends), measured as the renderer lays it out; at least 6 px.
@@ -461,13 +472,7 @@ pub fn isolux_svg(
     let width = 900.0;
     let l = plan_layout(f, width);
     let mut svg = Svg::new(width, l.height);
-    svg.bold_text(
-        width / 2.0,
-        30.0,
-        title,
-        title_px(title, width),
-        Anchor::Middle,
-    );
+    plan_title(&mut svg, title, width);
     plot_ground(&mut svg, f, &l, "#fafafa");
     plan_axes(&mut svg, f, &l);
     let levels = f.levels();
@@ -729,13 +734,7 @@ fn false_colour_with(
         }
     }
     let png = encode_rgb_png(f.n1 as u32, f.n2 as u32, &rgb)?;
-    svg.bold_text(
-        width / 2.0,
-        30.0,
-        title,
-        title_px(title, width),
-        Anchor::Middle,
-    );
+    plan_title(&mut svg, title, width);
     plot_ground(&mut svg, f, &l, "#ffffff");
     let (gw, gh) = (f.len1 * l.scale, f.len2 * l.scale);
     svg.png_image(l.x(0.0), l.y(f.len2), gw, gh, &png);

@@ -271,21 +271,20 @@ pub fn refuse_empty(path: &Path) -> CliResult {
 /// `-o ''`) is a usage error (exit 2) that names the option and what it takes (`wanted`: "a
 /// file name, or - for stdout"), refused before anything is read.
 pub fn refuse_empty_option(path: &Path, option: &str, wanted: &str) -> CliResult {
-    if blank(path) {
-        return Err(CliError::usage(format!(
-            "{} output path for {option}: give {wanted}",
-            blank_word(path)
-        )));
-    }
-    Ok(())
+    refuse_blank(path, "output path", option, wanted)
 }
 
 /// An empty or blank path given to the input option `option` (`--weather ''`) is a usage
 /// error (exit 2) naming the option and what it takes (`wanted`: "a weather file").
 pub fn refuse_empty_input(path: &Path, option: &str, wanted: &str) -> CliResult {
+    refuse_blank(path, "path", option, wanted)
+}
+
+/// "empty `what` for `option`: give `wanted`" (or "blank …") for a [`blank`] `path`.
+fn refuse_blank(path: &Path, what: &str, option: &str, wanted: &str) -> CliResult {
     if blank(path) {
         return Err(CliError::usage(format!(
-            "{} path for {option}: give {wanted}",
+            "{} {what} for {option}: give {wanted}",
             blank_word(path)
         )));
     }

@@ -385,41 +385,42 @@ pub fn not_finite_cause(scene: &Scene, r: Receiver) -> String {
         .iter()
         .map(|l| (l, l.light.illuminance(p, r.normal)))
         .collect();
-    let bad: Vec<&str> = values
-        .iter()
-        .filter(|(_, v)| !v.is_finite())
-        .map(|(l, _)| l.name.as_str())
-        .collect();
-    if let Some(&(l, v)) = values.iter().find(|(_, v)| !v.is_finite()) {
+    let bad: Vec<_> = values.iter().filter(|(_, v)| !v.is_finite()).collect();
+    if let Some(&&(l, v)) = bad.first() {
         let others = match bad.len() {
             1 => String::new(),
-            n => format!(
-                " (and {} more: {})",
-                n - 1,
-                bad[1..]
-                    .iter()
-                    .map(|b| format!("'{}'", crate::io::printable(b)))
-                    .collect::<Vec<_>>()
-                    .join(", ")
-            ),
+            n => format!(" (and {} more: {})", n - 1, quoted_names(&bad[1..])),
         };
-        let d = l.light.position().map(|q| distance(q, p));
-        return match d {
+        let name = crate::io::printable(&l.name);
+        return match l.light.position().map(|q| distance(q, p)) {
             Some(d) if d < OVERFLOW_DISTANCE_M => format!(
-                "the receiver at {at} is {} m from light '{}'{others}: its illuminance there, intensity / distance², is beyond the largest number a double holds (1.8e308); move the receiver or the light",
-                fmt(d),
-                l.name
+                "the receiver at {at} is {} m from light '{name}'{others}: its illuminance there, intensity / distance², is beyond the largest number a double holds (1.8e308); move the receiver or the light",
+                fmt(d)
             ),
             _ => format!(
-                "at the receiver {at}, light '{}'{others} gives a direct illuminance that is not finite ({}); check its emission and its position",
-                l.name,
+                "at the receiver {at}, light '{name}'{others} gives a direct illuminance that is not finite ({}); check its emission and its position",
                 fmt(v)
             ),
         };
     }
-    let sum: f64 = values.iter().map(|(_, v)| v).sum();
-    // A light at a distance whose square underflows: its planar illuminance may be finite
-    // (0 in the grid's plane) while a cylindrical or other kind of value is not.
+    finite_lights_cause(&values, p, &at)
+}
+
+/// The lights of `lights` named as a message lists them: `'a', 'b'`, escaped.
+fn quoted_names(lights: &[&(&crate::scene::SceneLight, f64)]) -> String {
+    let names: Vec<String> = lights
+        .iter()
+        .map(|(l, _)| format!("'{}'", crate::io::printable(&l.name)))
+        .collect();
+    names.join(", ")
+}
+
+/// [`not_finite_cause`] when every light's own direct illuminance `values` at the receiver
+/// `p` (written `at`) is finite: a light nearer than [`OVERFLOW_DISTANCE_M`] (its planar
+/// illuminance may be finite, 0 in the grid's plane, while a cylindrical or other kind of
+/// value is not), the sum overflowing, or a cause that could not be attributed.
+fn finite_lights_cause(values: &[(&crate::scene::SceneLight, f64)], p: DVec3, at: &str) -> String {
+    let fmt = crate::units::format_number;
     let nearest = values
         .iter()
         .filter_map(|(l, _)| l.light.position().map(|q| (distance(q, p), *l)))
@@ -429,13 +430,14 @@ pub fn not_finite_cause(scene: &Scene, r: Receiver) -> String {
         return format!(
             "the receiver at {at} is {} m from light '{}': a quantity there divided by the distance² is beyond the largest number a double holds (1.8e308); move the receiver or the light",
             fmt(d),
-            l.name
+            crate::io::printable(&l.name)
         );
     }
+    let sum: f64 = values.iter().map(|(_, v)| v).sum();
     match values.iter().max_by(|a, b| a.1.total_cmp(&b.1)) {
         Some((l, v)) if !sum.is_finite() => format!(
             "at the receiver {at}: the lights' direct illuminances are each finite but add up beyond the largest number a double holds (1.8e308); the largest is light '{}'s, {}; lower the emissions",
-            l.name,
+            crate::io::printable(&l.name),
             fmt(*v)
         ),
         _ => format!(

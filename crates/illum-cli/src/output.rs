@@ -574,7 +574,7 @@ pub fn write_file(path: &Path, bytes: &[u8], force: bool, inputs: &[&Path]) -> C
 
 /// [`write_file`] with the bytes written by `fill` into a large buffered writer on the
 /// temporary, so that a large document (a fine grid's JSON) is not first built in memory;
-/// then synced, and renamed over `path` as [`write_file`] does.
+/// then its data synced, and renamed over `path` as [`write_file`] does.
 pub fn write_file_with<F>(path: &Path, force: bool, inputs: &[&Path], fill: F) -> CliResult
 where
     F: Fn(&mut BufWriter<&mut File>) -> io::Result<()>,
@@ -584,7 +584,10 @@ where
         fill(&mut w)?;
         w.flush()?;
         drop(w);
-        f.sync_all()
+        // The data (and the size and blocks needed to read it back) on the disk before the
+        // rename: after a crash the path holds the old file or the whole new one. The
+        // timestamps need not be synced (`sync_data`, fdatasync).
+        f.sync_data()
     };
     let tmp = stage(path, &[], force, inputs, &write)?;
     test_hold(&tmp.path);

@@ -6,8 +6,9 @@
 //! atan on [0, 1]: reduce z > tan(π/8) with atan z = π/4 + atan((z − 1)/(z + 1)), then
 //! atan z = z + z t Q(t), t = z², |z| ≤ tan(π/8), Q a degree-10 fit made by
 //! `tools/atan_poly.py` (worst error of the rounded polynomial 3.4e-17 rad, below half an ulp
-//! of the result). No fused multiply-add is used, so every build (SSE2, AVX2, NEON) returns
-//! the same bits.
+//! of the result). [`atan2`] uses no fused multiply-add; [`Atan2::finish_fused`] (the luminaire
+//! kernel's) fuses them with `mul_add`, which rounds once on every target. Either way every
+//! build (SSE2, AVX2, NEON) returns the same bits.
 
 use std::f64::consts::{FRAC_PI_2, FRAC_PI_4, PI};
 
@@ -87,18 +88,22 @@ impl Atan2 {
 
     /// [`Self::finish`] with Q evaluated by Estrin's scheme (pairs of terms combined with
     /// t², t⁴, t⁸: a dependency chain of 6 operations instead of Horner's 20, so a vector
-    /// loop is not held up by latency). Not the same bits as [`Self::finish`]; within a
-    /// few ulps of `f64::atan2` alike (tested).
+    /// loop is not held up by latency) and every product-and-sum fused (`mul_add`: one
+    /// rounding instead of two), 16 operations per angle instead of 27 unfused. `mul_add` is exact
+    /// on every target (the FMA instruction where the code is compiled for it, a correctly
+    /// rounded library call elsewhere), so the bits are the same on every build; they are
+    /// not [`Self::finish`]'s. Measured against `f64::atan2` in the tests below:
+    /// within 1e-15 rad over the whole domain.
     #[inline(always)]
-    pub fn finish_estrin(&self, z: f64) -> f64 {
+    pub fn finish_fused(&self, z: f64) -> f64 {
         let t = z * z;
-        let (t2, pair) = (t * t, |k: usize| Q[k] + Q[k + 1] * t);
+        let (t2, pair) = (t * t, |k: usize| Q[k + 1].mul_add(t, Q[k]));
         let t4 = t2 * t2;
-        let low = pair(0) + pair(2) * t2;
-        let mid = pair(4) + pair(6) * t2;
-        let high = pair(8) + Q[10] * t2;
-        let q = (low + mid * t4) + high * (t4 * t4);
-        self.unfold(z + z * (t * q))
+        let low = pair(2).mul_add(t2, pair(0));
+        let mid = pair(6).mul_add(t2, pair(4));
+        let high = Q[10].mul_add(t2, pair(8));
+        let q = high.mul_add(t4 * t4, mid.mul_add(t4, low));
+        self.unfold(z.mul_add(t * q, z))
     }
 
     /// The angle, rad, from the reduced angle `r` = atan z.
@@ -167,30 +172,62 @@ mod tests {
         assert!(worst_ulps <= 4.0, "worst difference {worst_ulps} ulps");
     }
 
-    /// The reduction with one division for both quotients and Estrin's polynomial, as the
-    /// luminaire kernel uses them, stays within a few ulps of `f64::atan2`.
+    /// The fused Estrin polynomial, with one division for two quotients as the luminaire
+    /// kernel forms them, against `f64::atan2` over the whole domain: every quadrant and
+    /// magnitude, the reduction's edges, the axes (the poles γ = 0 and 180°, C = ±90°), ±1,
+    /// ±0 and subnormals: within 1e-15 rad; NaN in, NaN out.
     #[test]
-    fn shared_division_and_estrin_match_std_atan2() {
-        let mut s = 0x2545_f491_4f6c_dd1d_u64;
+    fn fused_estrin_is_within_1e_15_rad_of_std_atan2() {
+        let mut s = 0x3c6e_f372_fe94_f82b_u64;
         let mut next = || {
             s ^= s << 13;
             s ^= s >> 7;
             s ^= s << 17;
             (s >> 11) as f64 / (1u64 << 53) as f64
         };
-        let mut worst: f64 = 0.0;
-        for _ in 0..200_000 {
-            let (y1, x1) = (2.0 * next() - 1.0, 2.0 * next() - 1.0);
-            let (y2, x2) = (next() * 30.0, 10.0 * next() - 5.0);
+        let fused = |(y1, x1): (f64, f64), (y2, x2): (f64, f64)| {
             let (a, b) = (Atan2::reduce(y1, x1), Atan2::reduce(y2, x2));
             let inv = 1.0 / (a.den * b.den);
-            let ra = a.finish_estrin(a.num * b.den * inv);
-            let rb = b.finish_estrin(b.num * a.den * inv);
-            worst = worst
-                .max(ulps(ra, y1.atan2(x1)))
-                .max(ulps(rb, y2.atan2(x2)));
+            let ra = a.finish_fused(a.num * b.den * inv);
+            let rb = b.finish_fused(b.num * a.den * inv);
+            (ra, rb)
+        };
+        let mut cases: Vec<(f64, f64)> = (0..400_000)
+            .map(|_| {
+                let (a, b) = (2.0 * next() - 1.0, 2.0 * next() - 1.0);
+                (a * 10f64.powi((next() * 16.0) as i32 - 8), b)
+            })
+            .collect();
+        let edges = [
+            TAN_PI_8,
+            1.0,
+            1.0 / TAN_PI_8,
+            0.0,
+            -0.0,
+            5e-324,
+            1e-300,
+            1e300,
+        ];
+        for &k in &edges {
+            for &(sx, sy) in &[(1.0, 1.0), (-1.0, 1.0), (1.0, -1.0), (-1.0, -1.0)] {
+                for e in [1.0 - 1e-15, 1.0, 1.0 + 1e-15] {
+                    cases.push((sy * k * e, sx));
+                    cases.push((sy, sx * k * e));
+                }
+            }
         }
-        assert!(worst <= 8.0, "worst difference {worst} ulps");
+        let mut worst: f64 = 0.0;
+        for pair in cases.chunks_exact(2) {
+            let (ra, rb) = fused(pair[0], pair[1]);
+            let (ea, eb) = (pair[0].0.atan2(pair[0].1), pair[1].0.atan2(pair[1].1));
+            worst = worst.max((ra - ea).abs()).max((rb - eb).abs());
+        }
+        assert!(worst <= 1e-15, "worst absolute difference {worst:e} rad");
+        let (pole, nan) = fused((0.0, 1.0), (f64::NAN, 1.0));
+        assert_eq!(pole, 0.0);
+        assert!(nan.is_nan());
+        let (down, side) = fused((0.0, -1.0), (-1.0, 0.0));
+        assert_eq!((down, side), (PI, -FRAC_PI_2));
     }
 
     #[test]

@@ -202,7 +202,7 @@ impl LuminaireLight {
     fn far_illuminance(&self, offset: DVec3, p: DVec3, n: DVec3) -> f64 {
         let origin = self.position + offset;
         if self.type_c {
-            let (w, c, gamma) = self.far_geometry(p - origin, n);
+            let (w, c, gamma) = far_geometry_point(self, p - origin, n);
             if w == 0.0 {
                 return 0.0;
             }
@@ -249,11 +249,11 @@ impl LuminaireLight {
         let dens = ag.den * ac.den;
         let inv = 1.0 / (dens * d);
         let inv_d = dens * inv;
-        let gamma = ag.finish_estrin(ag.num * (ac.den * d) * inv).to_degrees();
+        let gamma = ag.finish_fused(ag.num * (ac.den * d) * inv).to_degrees();
         let c = if self.rotational {
             0.0
         } else {
-            let c = ac.finish_estrin(ac.num * (ag.den * d) * inv).to_degrees();
+            let c = ac.finish_fused(ac.num * (ag.den * d) * inv).to_degrees();
             if c < 0.0 {
                 c + 360.0
             } else {
@@ -268,6 +268,14 @@ impl LuminaireLight {
         let w = self.scale * cos_r * inv_d * inv_d;
         (if lit { w } else { 0.0 }, c, gamma)
     }
+}
+
+/// [`LuminaireLight::far_geometry`] for the point path, compiled for the row kernel's
+/// instruction sets and picked at run time: its polynomials' fused multiply-adds are then
+/// the FMA instruction, as in the kernel, not a library call each (the same bits either way).
+#[multiversion(targets("x86_64+avx2+fma", "x86_64+avx", "aarch64+neon"))]
+fn far_geometry_point(light: &LuminaireLight, r: DVec3, n: DVec3) -> (f64, f64, f64) {
+    light.far_geometry(r, n)
 }
 
 /// Denominators of [`LuminaireLight::far_geometry`]'s angle reductions below this, 2⁻³⁰⁰,
@@ -414,7 +422,7 @@ impl LuminaireLight {
 /// form (relative to the photometric centre); the block is skipped when its bounding sphere
 /// lies outside the lit cone or behind the receivers (`block_unlit`); else the geometry and
 /// both angles are computed for all of them in one branch-free loop (`far_geometry`: one
-/// division, Estrin polynomials; it vectorises); when the lit ones' angles lie in at most
+/// division, Estrin polynomials with fused multiply-adds; it vectorises); when the lit ones' angles lie in at most
 /// [`SPAN_GAMMA`](crate::distribution::SPAN_GAMMA) × [`SPAN_C`](crate::distribution::SPAN_C)
 /// cells (the previous block's, or found once), they are interpolated together branch free
 /// ([`CellSpan::intensities`]), else looked up one by one in the table ([`CellTable`]).

@@ -278,6 +278,35 @@ fn broken_copies_are_refused_with_line_and_field() {
     let e = parse(&join(&v));
     assert_eq!((e.line, e.field.as_str()), (102, "date"), "{e}");
 
+    // Two errors far apart (the records are read in parallel pieces): the first in the
+    // file is reported, whichever kind. A repeated hour at line 102 before a bad number at
+    // line 8000; a bad number at line 30 before a repeated hour at line 8500.
+    let mut v = owned.clone();
+    let mut f: Vec<&str> = v[7999].split(',').collect();
+    f[14] = "abc";
+    v[7999] = f.join(",");
+    v.insert(101, v[100].clone());
+    let e = parse(&join(&v));
+    assert_eq!((e.line, e.field.as_str()), (102, "date"), "{e}");
+    let mut v = owned.clone();
+    v.insert(8500, v[8499].clone());
+    let mut f: Vec<&str> = v[29].split(',').collect();
+    f[14] = "abc";
+    v[29] = f.join(",");
+    let e = parse(&join(&v));
+    assert_eq!(
+        (e.line, e.field.as_str()),
+        (30, "direct normal radiation"),
+        "{e}"
+    );
+
+    // One record too many, the extra one not even a record: the span is what is reported.
+    let mut v = owned.clone();
+    v.push("junk".to_string());
+    let e = parse(&join(&v));
+    assert_eq!((e.line, e.field.as_str()), (8769, "record"), "{e}");
+    assert!(e.message.contains("more records"), "{e}");
+
     // Bad header: a latitude that is not a number; no LOCATION line at all.
     let mut v = owned.clone();
     v[0] = v[0].replace("39.74", "north");

@@ -40,6 +40,7 @@
 //! # Ok::<(), illum::io::FileError>(())
 //! ```
 
+use rayon::prelude::*;
 use std::path::Path;
 
 use super::{midnight_unix_s, number, HourRecord, MissingTally, Quantity, Site, Weather};
@@ -139,32 +140,42 @@ pub fn parse(text: &str, path: &Path) -> Result<Weather, FileError> {
     let mut tally = MissingTally::default();
     let mut records = Vec::with_capacity(expected);
     let (mut month, mut day, mut hour) = (m0, d0, 1);
-    for (n, line) in lines {
-        if line.trim().is_empty() {
-            continue;
+    let body: Vec<(usize, &str)> = lines.filter(|(_, l)| !l.trim().is_empty()).collect();
+    // The records are parsed in parallel pieces, then checked in file order: the first
+    // error in the file is the one reported, as when read one by one.
+    let read = body.len().min(expected);
+    let pieces: Vec<Piece> = body[..read]
+        .par_chunks(RECORDS_PER_TASK)
+        .map(|lines| parse_piece(lines, path, &site))
+        .collect();
+    for piece in pieces {
+        for r in piece.records {
+            if (r.month, r.day, r.hour) != (month, day, hour) {
+                return Err(super::err(
+                    path,
+                    r.line,
+                    "date",
+                    format!(
+                        "expected {month}/{day} hour {hour} (records run hour by hour from the DATA PERIODS start), found {}/{} hour {}",
+                        r.month, r.day, r.hour
+                    ),
+                ));
+            }
+            records.push(r);
+            (month, day, hour) = next_hour(month, day, hour, header.leap_year);
         }
-        if records.len() == expected {
-            return Err(super::err(
-                path,
-                n,
-                "record",
-                format!("more records than the DATA PERIODS span at line {period_line} holds ({expected} hourly records)"),
-            ));
+        if let Some(e) = piece.error {
+            return Err(e);
         }
-        let r = parse_record(line, n, path, &site, &mut tally)?;
-        if (r.month, r.day, r.hour) != (month, day, hour) {
-            return Err(super::err(
-                path,
-                n,
-                "date",
-                format!(
-                    "expected {month}/{day} hour {hour} (records run hour by hour from the DATA PERIODS start), found {}/{} hour {}",
-                    r.month, r.day, r.hour
-                ),
-            ));
-        }
-        records.push(r);
-        (month, day, hour) = next_hour(month, day, hour, header.leap_year);
+        tally.merge(piece.tally);
+    }
+    if let Some(&(n, _)) = body.get(expected) {
+        return Err(super::err(
+            path,
+            n,
+            "record",
+            format!("more records than the DATA PERIODS span at line {period_line} holds ({expected} hourly records)"),
+        ));
     }
     if records.len() < expected {
         let last = records.last().map_or(period_line, |r| r.line);
@@ -185,6 +196,36 @@ pub fn parse(text: &str, path: &Path) -> Result<Weather, FileError> {
         records,
         warnings,
     })
+}
+
+/// Records per parallel task of [`parse`].
+const RECORDS_PER_TASK: usize = 512;
+
+/// A run of consecutive records parsed by one task: those before its first error, that
+/// error, and their missing values.
+struct Piece {
+    records: Vec<HourRecord>,
+    error: Option<FileError>,
+    tally: MissingTally,
+}
+
+/// Parses the (line number, text) records of `lines` in order, up to the first error.
+fn parse_piece(lines: &[(usize, &str)], path: &Path, site: &Site) -> Piece {
+    let mut piece = Piece {
+        records: Vec::with_capacity(lines.len()),
+        error: None,
+        tally: MissingTally::default(),
+    };
+    for &(n, line) in lines {
+        match parse_record(line, n, path, site, &mut piece.tally) {
+            Ok(r) => piece.records.push(r),
+            Err(e) => {
+                piece.error = Some(e);
+                break;
+            }
+        }
+    }
+    piece
 }
 
 /// The (month, day, hour) after an hour-ending label; February has 29 days in leap years.

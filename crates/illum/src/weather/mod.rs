@@ -398,6 +398,13 @@ impl MissingTally {
         self.counts.entry(q).or_insert((0, line)).0 += 1;
     }
 
+    /// Adds the tally of the records after this one's (their first lines come later).
+    fn merge(&mut self, later: MissingTally) {
+        for (q, (count, first_line)) in later.counts {
+            self.counts.entry(q).or_insert((0, first_line)).0 += count;
+        }
+    }
+
     fn into_warnings(self) -> Vec<Warning> {
         self.counts
             .into_iter()

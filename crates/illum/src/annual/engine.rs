@@ -4,7 +4,7 @@
 use super::coefficients::{patch_direct, rule_points, sky_and_ground, Fragmented, SunNodes};
 use super::hours::{fill_indirect_sky, hours, Hour, Layout, LitHour, Multipliers};
 use super::options::AnnualOptions;
-use super::product::Block;
+use super::product::{Block, HourGroups};
 use crate::illuminance::Receiver;
 use crate::progress::{Cancelled, Progress};
 use crate::radiosity::{RadiosityError, Transfer};
@@ -200,9 +200,15 @@ pub fn prepare(
         None => SunNodes::all(options.indirect_sky),
     };
     let layout = Layout::new(options.sky, options.indirect_sky, sun);
-    let (hours, lit, multipliers, tally) = hours(weather, options, scene.quantity, &layout);
-    tally_warnings(&tally, &mut warnings);
     let occ = scene.occluders();
+    // The hours (SPA, Perez skies) and the room's form factors and LU factors are
+    // independent: computed at the same time (the LU's serial part overlaps the hours).
+    let ((hours, lit, multipliers, tally), transfer) = rayon::join(
+        || hours(weather, options, scene.quantity, &layout),
+        || room_transfer(scene, occ.as_ref(), progress),
+    );
+    let transfer = transfer?;
+    tally_warnings(&tally, &mut warnings);
     let weather_summary = super::results::WeatherSummary {
         site: weather.site.name.clone(),
         latitude_deg: weather.site.latitude_deg,
@@ -232,38 +238,47 @@ pub fn prepare(
         sun_kept: std::sync::Mutex::new(Vec::new()),
         weather_summary,
     };
-    if scene.interreflection() {
-        if let Some(occ) = &prepared.occ {
-            progress.stage("interreflection");
-            // The panes in the envelope reflect the room's light too
-            // (radiosity::pane_reflectors).
-            let room = scene.reflecting_surfaces();
-            let panes = crate::radiosity::pane_reflectors(
-                scene
-                    .surfaces
-                    .iter()
-                    .filter_map(|s| Some((s.name.as_str(), s.faces.as_slice(), s.glazing?))),
-                &room,
-            );
-            let t = Transfer::with_panes(&room, panes, occ, &scene.calc.radiosity, progress)?;
-            let indirect = prepared.solve_basis(t, progress)?;
-            let ki = prepared.layout.indirect.len();
-            let live: Vec<usize> = indirect
-                .columns
-                .iter()
-                .copied()
-                .filter(|&k| k < ki)
-                .collect();
-            fill_indirect_sky(
-                &prepared.lit,
-                &mut prepared.multipliers,
-                &prepared.layout,
-                &live,
-            );
-            prepared.indirect = Some(indirect);
-        }
+    if let Some(t) = transfer {
+        let indirect = prepared.solve_basis(t, progress)?;
+        let ki = prepared.layout.indirect.len();
+        let live: Vec<usize> = indirect
+            .columns
+            .iter()
+            .copied()
+            .filter(|&k| k < ki)
+            .collect();
+        fill_indirect_sky(
+            &prepared.lit,
+            &mut prepared.multipliers,
+            &prepared.layout,
+            &live,
+        );
+        prepared.indirect = Some(indirect);
     }
     Ok(prepared)
+}
+
+/// The room's interreflection (form factors and LU factors), when the scene's surfaces
+/// reflect and it has occluders; `None` otherwise.
+fn room_transfer(
+    scene: &Scene,
+    occ: Option<&Occluders>,
+    progress: &dyn Progress,
+) -> Result<Option<Transfer>, RadiosityError> {
+    let Some(occ) = occ.filter(|_| scene.interreflection()) else {
+        return Ok(None);
+    };
+    progress.stage("interreflection");
+    // The panes in the envelope reflect the room's light too (radiosity::pane_reflectors).
+    let room = scene.reflecting_surfaces();
+    let panes = crate::radiosity::pane_reflectors(
+        scene
+            .surfaces
+            .iter()
+            .filter_map(|s| Some((s.name.as_str(), s.faces.as_slice(), s.glazing?))),
+        &room,
+    );
+    Transfer::with_panes(&room, panes, occ, &scene.calc.radiosity, progress).map(Some)
 }
 
 /// The exitances of the patches for the basis `columns` of their `direct` rows (patch-major
@@ -483,14 +498,21 @@ impl AnnualPrepared {
         if let (Some(ind), Some(occ)) = (&self.indirect, occ) {
             let f = ind.transfer.gather_factors(p, n, occ);
             let b = ind.columns.len();
+            // Summed over the patches in order per live column (contiguous, so vectorised)
+            // from the column's value so far (+0, or the direct ground coefficient), then put
+            // back: the same sums, in the same order, as into the row directly.
             let out = &mut c[l.indirect_sky..];
+            let mut sums: Vec<f64> = ind.columns.iter().map(|&k| out[k]).collect();
             for (i, &fi) in f.iter().enumerate() {
                 if fi > 0.0 {
                     let m = &ind.exitance[i * b..(i + 1) * b];
-                    for (&k, m) in ind.columns.iter().zip(m) {
-                        out[k] += fi * m;
+                    for (s, m) in sums.iter_mut().zip(m) {
+                        *s += fi * m;
                     }
                 }
+            }
+            for (&k, s) in ind.columns.iter().zip(sums) {
+                out[k] = s;
             }
         }
         Ok(c)
@@ -554,13 +576,12 @@ impl AnnualPrepared {
             .map(|r| self.coefficients(r))
             .collect::<Result<Vec<_>, _>>()?;
         let block = Block::new(&rows);
-        let (mut buf, mut active) = (Vec::new(), Vec::new());
+        let mut groups = HourGroups::default();
         let mut dots = vec![0.0; sensors.len()];
         for (i, h) in self.lit.iter().enumerate() {
             let m = self.multipliers.row(h.record);
-            block.gather(m, &h.sun_multipliers, &mut buf);
-            Block::active(&buf, &mut active);
-            block.dots(&buf, &active, &mut dots);
+            block.select(m, &h.sun_multipliers, &mut groups);
+            block.dots(m, &groups, &mut dots);
             for (s, r) in sensors.iter().enumerate() {
                 let direct = match &kept[s] {
                     Some(row) => row[i],

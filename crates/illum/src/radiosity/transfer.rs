@@ -321,11 +321,50 @@ impl Dense {
 
 /// y −= Σ_c l[c] x_c over the rows x_c (of y's length) of `rows`, each as [`axpy`] with −l[c]
 /// in order (the same bits on every target: separate multiply and add, never fused).
+/// `y` is taken in pieces of [`Y_PIECE`] values held in registers over all the rows (then one
+/// of 8, then the rest): each value gets the same terms in the same order.
 #[multiversion::multiversion(targets("x86_64+avx2+fma", "x86_64+avx", "aarch64+neon"))]
 fn subtract_rows(y: &mut [f64], l: &[f64], rows: &[f64]) {
-    for (&lc, xc) in l.iter().zip(rows.chunks_exact(y.len().max(1))) {
-        axpy(y, -lc, xc);
+    let k = y.len();
+    if k == 0 {
+        return;
     }
+    let mut j = 0;
+    while j + Y_PIECE <= k {
+        subtract_piece::<Y_PIECE>(&mut y[j..j + Y_PIECE], j, l, rows, k);
+        j += Y_PIECE;
+    }
+    while j + 8 <= k {
+        subtract_piece::<8>(&mut y[j..j + 8], j, l, rows, k);
+        j += 8;
+    }
+    if j < k {
+        for (&lc, xc) in l.iter().zip(rows.chunks_exact(k)) {
+            axpy(&mut y[j..], -lc, &xc[j..]);
+        }
+    }
+}
+
+/// Values of `y` that [`subtract_rows`] keeps in registers at once (the solutions' 32
+/// columns per task: 8 AVX registers).
+const Y_PIECE: usize = 32;
+
+/// `y` (the `N` values from column `j` of rows `k` long) −= Σ_c l[c] x_c[j..j + N], as
+/// [`axpy`] with −l[c] in order, the values in a local array.
+#[inline(always)]
+fn subtract_piece<const N: usize>(y: &mut [f64], j: usize, l: &[f64], rows: &[f64], k: usize) {
+    let mut acc = [0.0f64; N];
+    acc.copy_from_slice(y);
+    for (&lc, xc) in l.iter().zip(rows.chunks_exact(k)) {
+        let a = -lc;
+        if a != 0.0 {
+            let x = &xc[j..j + N];
+            for (s, x) in acc.iter_mut().zip(x) {
+                *s += a * x;
+            }
+        }
+    }
+    y.copy_from_slice(&acc);
 }
 
 /// y += a x (same lengths).
@@ -424,6 +463,30 @@ mod tests {
                 back_visible: false,
             })
             .collect()
+    }
+
+    /// The register-held pieces of `subtract_rows` give each value the bits of the plain
+    /// row-by-row `axpy`, for widths below, at and between the pieces (zeros in `l` skipped
+    /// alike).
+    #[test]
+    fn subtract_rows_has_the_bits_of_one_axpy_per_row() {
+        for k in [1, 5, 8, 13, 32, 40, 45, 64, 77] {
+            let rows_n = 23;
+            let val = |i: usize| ((i * 7919 % 1013) as f64 / 97.0).sin() * 1e3;
+            let rows: Vec<f64> = (0..rows_n * k).map(val).collect();
+            let l: Vec<f64> = (0..rows_n)
+                .map(|c| if c % 5 == 2 { 0.0 } else { val(c + 31) / 7.0 })
+                .collect();
+            let y0: Vec<f64> = (0..k).map(|j| val(j + 501)).collect();
+            let mut want = y0.clone();
+            for (&lc, xc) in l.iter().zip(rows.chunks_exact(k)) {
+                axpy(&mut want, -lc, xc);
+            }
+            let mut got = y0;
+            subtract_rows(&mut got, &l, &rows);
+            let bits = |v: &[f64]| v.iter().map(|x| x.to_bits()).collect::<Vec<_>>();
+            assert_eq!(bits(&got), bits(&want), "width {k}");
+        }
     }
 
     #[test]

@@ -1,6 +1,6 @@
 //! `[annual] patch_direct_points`: the interreflection patches' direct light at the centroid
-//! (1, the default), at the triangle's three Gauss points (3), or at the Gauss points only
-//! where the patch's view of the outside varies faster than linearly ("adaptive").
+//! (1), at the triangle's three Gauss points (3), or at the Gauss points only where the
+//! patch's view of the outside varies faster than linearly ("adaptive", the default).
 
 mod common;
 
@@ -10,7 +10,7 @@ use illum::progress::Silent;
 use illum::scene;
 use std::path::Path;
 
-/// The key is read (1 by default; 1, 3 and "adaptive" accepted) and anything else
+/// The key is read ("adaptive" by default; 1, 3 and "adaptive" accepted) and anything else
 /// is refused with its line and key.
 #[test]
 fn the_key_is_read_and_checked() {
@@ -21,7 +21,7 @@ fn the_key_is_read_and_checked() {
             .unwrap()
             .patch_direct_points
     };
-    assert_eq!(rule(""), PatchPoints::Centroid);
+    assert_eq!(rule(""), PatchPoints::Adaptive);
     assert_eq!(
         rule("patch_direct_points = \"adaptive\""),
         PatchPoints::Adaptive

@@ -170,13 +170,104 @@ fn outside_view(occ: &Occluders, p: DVec3, n: DVec3, max_pieces: usize) -> Optio
     Some(sky + ground)
 }
 
+/// Views of the outside below this, sr, count as none: a point in the plane of a pane
+/// (on the window's own wall) gets a rounding residue of its projected solid angle.
+const VIEW_FLOOR_SR: f64 = 1e-9;
+
+/// The projected solid angle (sr) of the panes' triangles seen by a receiver at `p` (normal
+/// `n`), occlusion left out (Lambert's formula in closed form, clipped to the receiver's
+/// horizon), split at its horizontal plane: (the part above it, the sky's directions; the
+/// part below, the ground's). In a room whose only openings are its glazed panes, seen
+/// unobstructed, the sum is the view of the outside that [`outside_view`] cuts exactly,
+/// without a cut.
+fn panes_view(panes: &crate::glazing::Panes, p: DVec3, n: DVec3) -> (f64, f64) {
+    use crate::geometry::polygon::clip_loop;
+    use crate::light::lambert::polygon_projected_solid_angle;
+    let part = |v: &[DVec3]| {
+        if v.len() < 3 {
+            0.0
+        } else {
+            polygon_projected_solid_angle(v, p, n).abs()
+        }
+    };
+    let (mut sky, mut ground) = (0.0, 0.0);
+    for t in panes.triangles() {
+        let v = [t.a, t.b, t.c];
+        sky += part(&clip_loop(&v, |x| x.z - p.z));
+        ground += part(&clip_loop(&v, |x| p.z - x.z));
+    }
+    let floor = |x: f64| if x < VIEW_FLOOR_SR { 0.0 } else { x };
+    (floor(sky), floor(ground))
+}
+
+/// Whether the views `c` (at the centroid) and `g` (the Gauss points' mean) differ by more
+/// than [`PATCH_RULES_TOLERANCE`] of the larger.
+fn differ(c: f64, g: f64) -> bool {
+    (g - c).abs() > PATCH_RULES_TOLERANCE * c.max(g)
+}
+
+/// Where a patch's direct light is taken ([`rule_points`]) and how ([`patch_direct`]).
+#[derive(Clone, Debug, PartialEq)]
+pub(super) struct RulePoints {
+    /// The points (m) of the sun nodes' rays, and of the sky and ground quadrature unless
+    /// `scaled`, each of weight 1/len.
+    pub points: Vec<DVec3>,
+    /// The adaptive rule on a refined patch with panes: the sky's and the ground's
+    /// quadrature at the centroid only, scaled to the Gauss points' mean
+    /// ([`Scaled`]).
+    pub scaled: Option<Scaled>,
+}
+
+/// The centroid's sky and ground coefficients scaled by the Gauss points' mean view of the
+/// panes over the centroid's ([`panes_view`]; sky and ground apart): the Gauss rule's
+/// magnitude with the centroid's distribution over the sky's directions.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub(super) struct Scaled {
+    /// The centroid, m.
+    pub centroid: DVec3,
+    /// The sky coefficients' factor.
+    pub sky: f64,
+    /// The ground coefficient's factor.
+    pub ground: f64,
+}
+
+/// The adaptive rule with panes: `None` (the centroid) where the panes' view at the centroid
+/// and the Gauss points' mean do not [`differ`]; else the Gauss points with the factors of
+/// [`Scaled`], or without them (`scaled` `None`: the Gauss points' own quadrature) where the
+/// centroid sees none of a part (sky or ground) that some Gauss point sees.
+fn panes_rule(panes: &crate::glazing::Panes, v: &[DVec3; 3], n: DVec3) -> Option<RulePoints> {
+    let c = patch_points(v, 1)[0];
+    let points = patch_points(v, 3);
+    let (sc, gc) = panes_view(panes, c, n);
+    let (mut sg, mut gg) = (0.0, 0.0);
+    for &x in &points {
+        let (s, g) = panes_view(panes, x, n);
+        sg += s / 3.0;
+        gg += g / 3.0;
+    }
+    if !differ(sc + gc, sg + gg) {
+        return None;
+    }
+    let ratio = |m: f64, c: f64| match (c > 0.0, m > 0.0) {
+        (true, _) => Some(m / c),
+        (false, false) => Some(1.0),
+        (false, true) => None,
+    };
+    let scaled = ratio(sg, sc)
+        .zip(ratio(gg, gc))
+        .map(|(sky, ground)| Scaled {
+            centroid: c,
+            sky,
+            ground,
+        });
+    Some(RulePoints { points, scaled })
+}
+
 /// Whether the adaptive rule takes the Gauss points on the patch of vertices `v` (normal
-/// `n`): its view of the outside at the centroid and the Gauss points' mean differ by more
-/// than [`PATCH_RULES_TOLERANCE`] of the larger. An unobstructed patch sees the same outside
-/// everywhere (the centroid); a view too fragmented to cut at some point keeps the centroid
-/// (whose own cut decides the error).
-fn varies_over(occ: Option<&Occluders>, v: &[DVec3; 3], n: DVec3, max_pieces: usize) -> bool {
-    let Some(occ) = occ else { return false };
+/// `n`) of a scene without panes: its view of the outside cut exactly ([`outside_view`]) at
+/// the centroid and the Gauss points' mean [`differ`]. A view too fragmented to cut at some
+/// point keeps the centroid (whose own cut decides the error).
+fn varies_over(occ: &Occluders, v: &[DVec3; 3], n: DVec3, max_pieces: usize) -> bool {
     let view = |x: DVec3| outside_view(occ, x, n, max_pieces);
     let Some(c) = view(patch_points(v, 1)[0]) else {
         return false;
@@ -188,55 +279,76 @@ fn varies_over(occ: Option<&Occluders>, v: &[DVec3; 3], n: DVec3, max_pieces: us
             None => return false,
         }
     }
-    let g = sum / 3.0;
-    (g - c).abs() > PATCH_RULES_TOLERANCE * c.max(g)
+    differ(c, sum / 3.0)
 }
 
 /// The points of the patch of vertices `v` (normal `n`) at which `rule` takes its direct
-/// light.
+/// light. The adaptive rule keeps the centroid on an unobstructed patch (it sees the same
+/// outside everywhere); with panes it decides by [`panes_rule`], without by [`varies_over`]
+/// (the Gauss points' own quadrature where it refines).
 pub(super) fn rule_points(
     occ: Option<&Occluders>,
     v: &[DVec3; 3],
     n: DVec3,
     rule: PatchPoints,
     max_pieces: usize,
-) -> Vec<DVec3> {
-    let gauss = match rule {
-        PatchPoints::Centroid => false,
-        PatchPoints::Gauss => true,
-        PatchPoints::Adaptive => varies_over(occ, v, n, max_pieces),
+) -> RulePoints {
+    let at = |points| RulePoints {
+        points: patch_points(v, points),
+        scaled: None,
     };
-    patch_points(v, if gauss { 3 } else { 1 })
+    match (rule, occ) {
+        (PatchPoints::Centroid, _) | (PatchPoints::Adaptive, None) => at(1),
+        (PatchPoints::Gauss, _) => at(3),
+        (PatchPoints::Adaptive, Some(o)) => match o.panes() {
+            Some(g) => panes_rule(g, v, n).unwrap_or_else(|| at(1)),
+            None if varies_over(o, v, n, max_pieces) => at(3),
+            None => at(1),
+        },
+    }
 }
 
-/// A patch's direct coefficients, the mean over `points` (of [`patch_points`]) of the
+/// A patch's direct coefficients at `at` ([`rule_points`]): the mean over its points of the
 /// interreflected sky grid's (`row[..ki]`), the ground's (`row[ki]`) and the sun nodes'
-/// (`sun_row`, one per direction of `sun`) of a receiver of normal `n` there.
+/// (`sun_row`, one per direction of `sun`) of a receiver of normal `n` there; with
+/// `at.scaled`, the sky's and the ground's at the centroid times its factors.
 #[allow(clippy::too_many_arguments)]
 pub(super) fn patch_direct(
     occ: Option<&Occluders>,
     grid: &SkyGrid,
     sun: &[DVec3],
-    points: &[DVec3],
+    at: &RulePoints,
     n: DVec3,
     max_pieces: usize,
     row: &mut [f64],
     sun_row: &mut [f64],
 ) -> Result<(), Fragmented> {
     let ki = grid.len();
-    let mut at_point = vec![0.0; sun.len()];
-    for &x in points {
+    let sky_at = match &at.scaled {
+        Some(s) => std::slice::from_ref(&s.centroid),
+        None => &at.points[..],
+    };
+    for &x in sky_at {
         row[ki] += sky_and_ground(occ, grid, x, n, max_pieces, &mut row[..ki])?;
+    }
+    let w = 1.0 / at.points.len() as f64;
+    match &at.scaled {
+        Some(s) => {
+            row[..ki].iter_mut().for_each(|r| *r *= s.sky);
+            row[ki] *= s.ground;
+        }
+        None if sky_at.len() > 1 => row[..=ki].iter_mut().for_each(|r| *r *= w),
+        None => {}
+    }
+    let mut at_point = vec![0.0; sun.len()];
+    for &x in &at.points {
         sun_nodes(occ, sun, x, n, &mut at_point);
         for (o, s) in sun_row.iter_mut().zip(&at_point) {
             *o += s;
         }
     }
-    if points.len() > 1 {
-        let w = 1.0 / points.len() as f64;
-        row.iter_mut()
-            .chain(sun_row.iter_mut())
-            .for_each(|r| *r *= w);
+    if at.points.len() > 1 {
+        sun_row.iter_mut().for_each(|r| *r *= w);
     }
     Ok(())
 }
@@ -475,9 +587,137 @@ mod tests {
             DVec3::new(0.4, 2.9, 0.0),
         ];
         let c = (v[0] + v[1] + v[2]) / 3.0;
-        let at = |rule| rule_points(None, &v, DVec3::Z, rule, 100);
+        let at = |rule| rule_points(None, &v, DVec3::Z, rule, 100).points;
         assert_eq!(at(PatchPoints::Centroid), vec![c]);
         assert_eq!(at(PatchPoints::Gauss), patch_points(&v, 3));
         assert_eq!(at(PatchPoints::Adaptive), vec![c]);
+    }
+
+    /// examples/annual.toml's room (4 × 6 × 3 m, closed but for its 3 × 1.5 m window in the
+    /// south wall): its triangles (the south wall as four strips round the window) and the
+    /// window's pane.
+    fn glazed_room() -> Occluders {
+        use crate::geometry::{bvh::Triangle, Polygon};
+        let quad = |a: [f64; 3], b: [f64; 3], c: [f64; 3], d: [f64; 3]| {
+            let [a, b, c, d] = [a, b, c, d].map(DVec3::from);
+            [Triangle::new(a, b, c), Triangle::new(a, c, d)]
+        };
+        let faces = [
+            quad([0., 0., 0.], [4., 0., 0.], [4., 6., 0.], [0., 6., 0.]),
+            quad([0., 0., 3.], [4., 0., 3.], [4., 6., 3.], [0., 6., 3.]),
+            quad([0., 6., 0.], [4., 6., 0.], [4., 6., 3.], [0., 6., 3.]),
+            quad([0., 0., 0.], [0., 6., 0.], [0., 6., 3.], [0., 0., 3.]),
+            quad([4., 0., 0.], [4., 6., 0.], [4., 6., 3.], [4., 0., 3.]),
+            quad([0., 0., 0.], [4., 0., 0.], [4., 0., 0.9], [0., 0., 0.9]),
+            quad([0., 0., 2.4], [4., 0., 2.4], [4., 0., 3.], [0., 0., 3.]),
+            quad([0., 0., 0.9], [0.5, 0., 0.9], [0.5, 0., 2.4], [0., 0., 2.4]),
+            quad([3.5, 0., 0.9], [4., 0., 0.9], [4., 0., 2.4], [3.5, 0., 2.4]),
+        ];
+        let window = Polygon::new(
+            [
+                [0.5, 0., 0.9],
+                [3.5, 0., 0.9],
+                [3.5, 0., 2.4],
+                [0.5, 0., 2.4],
+            ]
+            .map(DVec3::from)
+            .to_vec(),
+        )
+        .unwrap();
+        let glass = crate::glazing::Glazing::new(0.7).unwrap();
+        let panes = crate::glazing::Panes::new([(&window, glass)]);
+        Occluders::new(faces.into_iter().flatten().collect()).with_panes(panes)
+    }
+
+    /// In a room seen out of only through its glazed window, the adaptive rule's closed-form
+    /// indicator (the panes' projected solid angle, occlusion left out) is the exact cut's
+    /// view of the sky and ground (Lambert's formula on the visible region), to rounding:
+    /// on the floor, the ceiling, the side and back walls, near the window and far from it,
+    /// and on the window's own wall (which sees none of it); and its sky / ground split is
+    /// the exact cut's too.
+    #[test]
+    fn the_panes_view_is_the_exact_view_of_the_outside() {
+        let occ = glazed_room();
+        let panes = occ.panes().unwrap();
+        let cases = [
+            (DVec3::new(2.0, 0.3, 0.0), DVec3::Z),
+            (DVec3::new(0.4, 4.0, 0.0), DVec3::Z),
+            (DVec3::new(1.3, 0.2, 3.0), -DVec3::Z),
+            (DVec3::new(3.0, 5.0, 3.0), -DVec3::Z),
+            (DVec3::new(0.0, 0.4, 1.0), DVec3::X),
+            (DVec3::new(4.0, 2.5, 2.7), -DVec3::X),
+            (DVec3::new(1.0, 6.0, 1.5), -DVec3::Y),
+            (DVec3::new(3.8, 0.0, 0.4), DVec3::Y),
+        ];
+        for (p, n) in cases {
+            let exact = outside_view(&occ, p, n, 20_000).unwrap();
+            let (s, g) = panes_view(panes, p, n);
+            let closed = s + g;
+            assert!(
+                (closed - exact).abs() <= 1e-9 * exact.max(1e-3),
+                "{p}: {closed} vs {exact}"
+            );
+            let sky = occ
+                .visible_sky(p, n, 20_000)
+                .unwrap()
+                .projected_solid_angle(n);
+            assert!(
+                (s - sky).abs() <= 1e-9 * sky.max(1e-3),
+                "{p}: sky {s} vs {sky}"
+            );
+        }
+        let wall = panes_view(panes, DVec3::new(3.8, 0.0, 0.4), DVec3::Y);
+        assert_eq!(wall, (0.0, 0.0));
+    }
+
+    /// The adaptive rule's scaled centroid on a floor patch by the window of
+    /// [`glazed_room`] (y 0.05 … 0.9 m): the patch is refined (the panes' view varies over
+    /// it), and the scaled coefficients' response to a uniform sky (their sum, panes' τ
+    /// included) is nearer the Gauss points' own quadrature's than the centroid's alone is
+    /// (measured: the centroid +6.2 %, the scaled centroid −5.0 %: the factor, from the
+    /// views without τ, 0.894, is the τ-weighted views' 0.941 too low where the Gauss
+    /// point by the wall sees the pane at grazing incidence); a patch at the back keeps
+    /// the centroid.
+    #[test]
+    fn the_scaled_centroid_is_the_gauss_rules_magnitude() {
+        let occ = glazed_room();
+        let grid = SkyGrid::new(10);
+        let v = [
+            DVec3::new(1.0, 0.05, 0.0),
+            DVec3::new(2.0, 0.05, 0.0),
+            DVec3::new(1.5, 0.9, 0.0),
+        ];
+        let direct = |at: &RulePoints| {
+            let mut row = vec![0.0; grid.len() + 1];
+            patch_direct(
+                Some(&occ),
+                &grid,
+                &[],
+                at,
+                DVec3::Z,
+                20_000,
+                &mut row,
+                &mut [],
+            )
+            .unwrap();
+            (row[..grid.len()].iter().sum::<f64>(), row[grid.len()])
+        };
+        let at = rule_points(Some(&occ), &v, DVec3::Z, PatchPoints::Adaptive, 20_000);
+        assert!(at.scaled.is_some(), "{at:?}");
+        let gauss = rule_points(Some(&occ), &v, DVec3::Z, PatchPoints::Gauss, 20_000);
+        let centroid = rule_points(Some(&occ), &v, DVec3::Z, PatchPoints::Centroid, 20_000);
+        let ((s, _), (sg, _), (sc, _)) = (direct(&at), direct(&gauss), direct(&centroid));
+        let (e, ec) = ((s - sg).abs(), (sc - sg).abs());
+        assert!(
+            e < ec && ec > 1e-2 * sg,
+            "scaled {s}, centroid {sc}, Gauss {sg}"
+        );
+        let back = [
+            DVec3::new(1.0, 5.0, 0.0),
+            DVec3::new(2.0, 5.0, 0.0),
+            DVec3::new(1.5, 5.9, 0.0),
+        ];
+        let at = rule_points(Some(&occ), &back, DVec3::Z, PatchPoints::Adaptive, 20_000);
+        assert_eq!(at.points, patch_points(&back, 1));
     }
 }

@@ -69,7 +69,7 @@ pub struct AnnualOptions {
     pub efficacy: EfficacySource,
     /// Where each interreflection patch's direct light (sky, ground, sun nodes) is taken:
     /// `patch_direct_points` (docs/scene.md).
-    #[serde(skip_serializing_if = "PatchPoints::is_centroid")]
+    #[serde(skip_serializing_if = "PatchPoints::is_default")]
     pub patch_direct_points: PatchPoints,
 }
 
@@ -77,28 +77,30 @@ pub struct AnnualOptions {
 /// each of weight 1/count (`[annual] patch_direct_points`).
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum PatchPoints {
-    /// The centroid on every patch (`patch_direct_points = 1`, the default; not written in
-    /// results.json, which is then byte for byte as before the other rules existed).
+    /// The centroid on every patch (`patch_direct_points = 1`; the default before the
+    /// adaptive rule was): the cheapest, but it overestimates the light of patches next to
+    /// an opening (docs/benchmarks.md, the annual accuracy lines).
     Centroid,
     /// The triangle's degree-2 Gauss rule on every patch (`patch_direct_points = 3`):
     /// exact for a direct light that varies quadratically over the patch; about three times
     /// the patches' direct-light work.
     Gauss,
-    /// `patch_direct_points = "adaptive"`: the Gauss points on the patches
+    /// `patch_direct_points = "adaptive"`, the default: the Gauss points on the patches
     /// where the two rules differ, the centroid elsewhere. The indicator is the projected
-    /// solid angle of the outside (sky and ground) that the patch sees past the room,
-    /// panes' transmittance left out (exact, Lambert's formula): where the centroid's value
-    /// and the Gauss points' mean differ by more than 1 % of the larger, the patch's direct light
-    /// varies faster than linearly over it (a patch next to an opening, or large against its
-    /// distance to one) and the Gauss points are taken. Not the default: on the bench room
-    /// it costs about +23 % CPU and, at each program's own efficacies, puts 3 of 96 sensors
-    /// beyond 2 % of the reference (docs/benchmarks.md, the annual accuracy lines).
+    /// solid angle of the outside that the patch sees, panes' transmittance left out: with
+    /// panes, that of the panes' triangles above the patch's horizon, occlusion left out
+    /// (Lambert's formula in closed form); without panes, that of the sky and ground cut
+    /// exactly past the room. Where the centroid's value and the Gauss points' mean differ
+    /// by more than 1 % of the larger, the patch's direct light varies faster than linearly
+    /// over it (a patch next to an opening, or large against its distance to one) and the
+    /// Gauss points are taken (docs/benchmarks.md, the annual accuracy lines: the cost and
+    /// the accuracy measured).
     Adaptive,
 }
 
 impl PatchPoints {
-    fn is_centroid(&self) -> bool {
-        *self == PatchPoints::Centroid
+    fn is_default(&self) -> bool {
+        *self == PatchPoints::Adaptive
     }
 }
 
@@ -125,7 +127,7 @@ impl Default for AnnualOptions {
             indirect_sky: SkyGrid::new(10),
             indirect_sun: None,
             efficacy: EfficacySource::Perez1990,
-            patch_direct_points: PatchPoints::Centroid,
+            patch_direct_points: PatchPoints::Adaptive,
         }
     }
 }

@@ -222,6 +222,12 @@ impl Panes {
         self.panes.is_empty()
     }
 
+    /// The panes' triangles (vertices in m), in the order of the faces given to
+    /// [`Panes::new`].
+    pub fn triangles(&self) -> &[Triangle] {
+        &self.tris
+    }
+
     /// The hierarchy of the panes' triangles.
     pub fn bvh(&self) -> &Bvh {
         &self.bvh

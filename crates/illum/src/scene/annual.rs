@@ -233,17 +233,17 @@ pub(super) fn parse_annual(
     Ok(o)
 }
 
-/// `patch_direct_points`: 1 (the default), 3 or "adaptive".
+/// `patch_direct_points`: 1, 3 or "adaptive" (the default).
 fn patch_points(tb: &Table) -> Result<PatchPoints, SceneError> {
     let key = "patch_direct_points";
     let found = match tb.raw(key) {
-        None => return Ok(PatchPoints::Centroid),
+        None => return Ok(PatchPoints::Adaptive),
         Some((DeValue::String(s), _)) if s.as_ref() == "adaptive" => {
             return Ok(PatchPoints::Adaptive)
         }
         Some((DeValue::String(s), _)) => format!("'{s}'"),
         Some(_) => match tb.int_opt(key)? {
-            None => return Ok(PatchPoints::Centroid),
+            None => return Ok(PatchPoints::Adaptive),
             Some(1) => return Ok(PatchPoints::Centroid),
             Some(3) => return Ok(PatchPoints::Gauss),
             Some(n) => n.to_string(),

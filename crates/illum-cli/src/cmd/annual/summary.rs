@@ -48,17 +48,14 @@ fn period(hours: usize) -> String {
     }
 }
 
-/// The settings line's mark of `[annual] patch_direct_points` other than the default 1:
-/// ", each patch's direct light at 3 points" or ", … at 3 points where its view of the
-/// outside varies" (empty for the centroid).
+/// The settings line's mark of `[annual] patch_direct_points` other than the default
+/// "adaptive": ", each patch's direct light at its centroid" or ", … at 3 points" (empty for
+/// the adaptive rule).
 fn patch_points(rule: PatchPoints) -> String {
     match rule {
-        PatchPoints::Centroid => String::new(),
+        PatchPoints::Centroid => ", each patch's direct light at its centroid".to_string(),
         PatchPoints::Gauss => ", each patch's direct light at 3 points".to_string(),
-        PatchPoints::Adaptive => {
-            ", each patch's direct light at 3 points where its view of the outside varies"
-                .to_string()
-        }
+        PatchPoints::Adaptive => String::new(),
     }
 }
 
@@ -547,7 +544,8 @@ mod tests {
         );
     }
 
-    /// `patch_direct_points = 3` is on the settings line; the default 1 adds nothing.
+    /// `patch_direct_points = 1` and `3` are on the settings line; the default "adaptive"
+    /// adds nothing.
     #[test]
     fn patch_direct_points_is_on_the_settings_line() {
         let mut r = result("Golden", 8760, 0.0, Vec::new());
@@ -558,6 +556,7 @@ mod tests {
                 .expect("settings")
                 .to_string()
         };
+        r.options.patch_direct_points = PatchPoints::Adaptive;
         assert_eq!(
             line(&r),
             "sky: 1 nodes (6° grid), interreflection: 1 patches × 1 nodes"
@@ -567,8 +566,8 @@ mod tests {
             line(&r),
             "sky: 1 nodes (6° grid), interreflection: 1 patches × 1 nodes, each patch's direct light at 3 points"
         );
-        r.options.patch_direct_points = PatchPoints::Adaptive;
-        assert!(line(&r).ends_with("at 3 points where its view of the outside varies"));
+        r.options.patch_direct_points = PatchPoints::Centroid;
+        assert!(line(&r).ends_with(", each patch's direct light at its centroid"));
     }
 
     /// Six days of weather: EN 17037 (a year's daylight hours) is "not assessed", with the

@@ -52,8 +52,10 @@ pub enum MetricsError {
         /// Hours claimed.
         hours: usize,
     },
-    /// A value is negative or not a number.
-    #[error("sensor {sensor}, hour {hour}: illuminance {value} lx is not a non-negative number")]
+    /// A value is negative, infinite or not a number.
+    #[error(
+        "sensor {sensor}, hour {hour}: illuminance {value} lx is not a finite non-negative number"
+    )]
     Value {
         /// 0-based sensor.
         sensor: usize,
@@ -75,13 +77,21 @@ pub enum MetricsError {
     /// No hour is selected: the metric is undefined.
     #[error("no {0} hour: the metric is undefined")]
     NoHours(&'static str),
+    /// A figure of the results, or an hourly value, came out NaN or infinite: where it is.
+    #[error("{place}: a value is not finite ({value}); check the weather file's radiation and the glazing")]
+    NotFinite {
+        /// The grid or point and the figure (`grid 'floor': mean_lx`, or a sensor and hour).
+        place: String,
+        /// The value.
+        value: f64,
+    },
     /// A threshold or fraction out of range.
     #[error("{0}")]
     Parameter(String),
 }
 
 /// A read-only sensors × hours illuminance matrix (lx), `f32` or `f64`, checked once on
-/// construction (size, no NaN, no negative values).
+/// construction (size, no NaN, no infinite or negative values).
 #[derive(Clone, Copy, Debug)]
 pub struct HourlyMatrix<'a, T> {
     values: &'a [T],
@@ -106,7 +116,7 @@ impl<'a, T: Copy + Into<f64>> HourlyMatrix<'a, T> {
         }
         if let Some(i) = values
             .iter()
-            .position(|&v| v.into().is_nan() || v.into() < 0.0)
+            .position(|&v| !(v.into().is_finite() && v.into() >= 0.0))
         {
             return Err(MetricsError::Value {
                 sensor: i / hours,

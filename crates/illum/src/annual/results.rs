@@ -1,10 +1,10 @@
 //! The annual results (`results.json`): metrics per grid and point, from the hourly
 //! matrices, after the LM-83 shading rule when it is on.
 
-use super::engine::{prepare, AnnualError, AnnualPrepared, Hourly};
+use super::engine::{prepare, AnnualError, AnnualPrepared, Hourly, SensorGroup};
 use super::metrics::{
     self, En17037Check, En17037Level, En17037Tally, GridMetrics, GridTally, HourlyMatrix,
-    SensorMetrics,
+    MetricsError, SensorMetrics,
 };
 use super::options::AnnualOptions;
 use crate::progress::Progress;
@@ -304,6 +304,60 @@ fn closed_counts(closed: &[Option<Vec<bool>>], occupied: &[bool]) -> Vec<usize> 
     closed.iter().map(|c| c.as_ref().map_or(0, count)).collect()
 }
 
+/// A value of a slab's matrix that is not finite ([`MetricsError::Value`], its sensor
+/// counted from the group's sensor `lo`), named by its grid or point, sensor and record
+/// (month, day, the file's hour): it is never written to a matrix or a figure.
+fn named(e: MetricsError, p: &AnnualPrepared, g: &SensorGroup, lo: usize) -> MetricsError {
+    match e {
+        MetricsError::Value {
+            sensor,
+            hour,
+            value,
+        } if !value.is_finite() => {
+            let what = if g.grid.is_some() { "grid" } else { "point" };
+            let when = p
+                .hours()
+                .get(hour)
+                .map(|r| format!("{:02}-{:02} hour {}", r.month, r.day, r.hour))
+                .unwrap_or_else(|| format!("record {hour}"));
+            MetricsError::NotFinite {
+                place: format!(
+                    "{what} '{}', sensor {} (from 0), {when}",
+                    crate::io::printable(&g.name),
+                    lo + sensor - g.sensors.start
+                ),
+                value,
+            }
+        }
+        other => other,
+    }
+}
+
+/// The first figure of `results` that is not finite ([`crate::calc::first_non_finite`]),
+/// named by its grid or point and field: a results document never holds one.
+fn check_finite(results: &AnnualResults) -> Result<(), MetricsError> {
+    let Some(bad) = crate::calc::first_non_finite(results) else {
+        return Ok(());
+    };
+    let top = match bad.path.first() {
+        Some(crate::calc::Step::Field(f)) => f.clone(),
+        _ => String::new(),
+    };
+    let name = match (top.as_str(), bad.top_index()) {
+        ("grids", Some(k)) => results.grids.get(k).map(|g| ("grid", &g.metrics.name)),
+        ("points", Some(k)) => results.points.get(k).map(|p| ("point", &p.name)),
+        _ => None,
+    };
+    let place = match name {
+        Some((what, n)) => format!("{what} '{}': {}", crate::io::printable(n), bad.inner()),
+        None => bad.path_text(),
+    };
+    Err(MetricsError::NotFinite {
+        place,
+        value: bad.value,
+    })
+}
+
 /// The results being gathered, slab by slab, per group: its tallies and per-sensor figures.
 struct Gather<'a> {
     p: &'a AnnualPrepared,
@@ -330,7 +384,7 @@ impl<'a> Gather<'a> {
                     Vec::with_capacity(c.len()),
                 ))
             })
-            .collect::<Result<_, metrics::MetricsError>>()?;
+            .collect::<Result<_, MetricsError>>()?;
         Ok(Gather {
             p,
             closed,
@@ -358,8 +412,9 @@ impl<'a> Gather<'a> {
                 continue;
             }
             let rows = (lo - r.start) * nh..(hi - r.start) * nh;
-            let total = HourlyMatrix::new(&h.total[rows.clone()], hi - lo, nh)?;
-            let direct = HourlyMatrix::new(&h.direct_sun[rows], hi - lo, nh)?;
+            let at = |e| named(e, self.p, g, lo);
+            let total = HourlyMatrix::new(&h.total[rows.clone()], hi - lo, nh).map_err(at)?;
+            let direct = HourlyMatrix::new(&h.direct_sun[rows], hi - lo, nh).map_err(at)?;
             let flags = &c[lo - g.sensors.start..hi - g.sensors.start];
             let m = t.0.add(&total, Some(&direct), &self.occupied, flags)?;
             t.2.extend(m);
@@ -425,7 +480,7 @@ impl<'a> Gather<'a> {
         if grids.iter().any(|g| g.metrics.ase_percent.is_some()) {
             warnings.extend(unreachable);
         }
-        Ok(AnnualResults {
+        let results = AnnualResults {
             scene: scene_name.to_string(),
             unit: p.quantity().unit(),
             weather: p.weather_summary.clone(),
@@ -442,7 +497,9 @@ impl<'a> Gather<'a> {
             points,
             warnings,
             ase_reachable,
-        })
+        };
+        check_finite(&results)?;
+        Ok(results)
     }
 }
 
@@ -508,7 +565,7 @@ pub fn ase_unreachable(hours: &[super::Hour], o: &metrics::Options, unit: &str) 
 /// or off the room's floor; `groups` as [`super::sensors`] gives them), naming why
 /// ([`crate::calc::exclusion_reasons`]: the solids by name, the floor). When every sensor of
 /// a grid is, its figures are over all of them, and the warning says so.
-pub fn excluded_warnings(scene: &Scene, groups: &[super::SensorGroup]) -> Vec<String> {
+pub fn excluded_warnings(scene: &Scene, groups: &[SensorGroup]) -> Vec<String> {
     let grids = groups.iter().filter(|g| g.grid.is_some());
     grids
         .zip(scene.grids.iter().enumerate())

@@ -4,7 +4,9 @@
 //! behind the ceiling, a grid facing away from the lights, sampling short of its tolerance,
 //! a daylight factor under a sky that is not overcast, grid points inside solids).
 
+use super::finite::{NonFinite, Step};
 use super::results::{Criterion, DaylightFactor, Shadows, Verdict};
+use super::CalcError;
 use crate::geometry::bvh::{Bvh, Triangle};
 use crate::geometry::{Polygon, Side};
 use crate::illuminance::{CalcGrid, Receiver, Stats};
@@ -650,6 +652,85 @@ pub(super) fn inside_warning(g: &CalcGrid, excluded: usize, solids: &[String]) -
         if solids.len() == 1 { "a solid" } else { "solids" },
         solids.join("', '")
     )
+}
+
+/// The error for the first value of `results` that is not finite ([`super::first_non_finite`]
+/// over the whole document, every grid kind, statistic, mean and ratio): the grid or point
+/// it belongs to and, where a light causes it, the receiver and the light
+/// ([`super::not_finite_cause`]); `None` when every number is finite. Nothing that is not
+/// finite is ever written.
+pub(super) fn non_finite_error(scene: &Scene, results: &super::Results) -> Option<CalcError> {
+    let bad = super::first_non_finite(results)?;
+    let top = match bad.path.first() {
+        Some(Step::Field(f)) => f.as_str(),
+        _ => "",
+    };
+    let what = bad.inner();
+    match (top, bad.top_index()) {
+        ("grids", Some(k)) if k < scene.grids.len() => Some(CalcError::NotFinite {
+            grid: scene.grids[k].name.clone(),
+            cause: grid_cause(scene, k, &results.grids[k], &bad),
+        }),
+        ("points", Some(k)) if k < scene.points.len() => Some(CalcError::PointNotFinite {
+            point: scene.points[k].name.clone(),
+            cause: format!(
+                "its {what} is {}: {}",
+                bad.value,
+                point_cause(scene, scene.points[k].receiver, bad.field())
+            ),
+        }),
+        _ => Some(CalcError::ValueNotFinite {
+            place: bad.path_text(),
+            cause: format!("{}; check the lights' emissions and positions", bad.value),
+        }),
+    }
+}
+
+/// Why grid `k`'s figure `bad` is not finite: a light at one of its receivers (the first
+/// found, for the receivers' own normal or the horizontal of `horizontal_mean`), else the
+/// finite values that overflow the figure.
+fn grid_cause(scene: &Scene, k: usize, g: &super::GridResults, bad: &NonFinite) -> String {
+    let grid = &scene.grids[k];
+    let normal = match bad.field() {
+        "horizontal_mean" => DVec3::Z,
+        _ => grid.normal(),
+    };
+    let head = format!("its {} is {}", bad.inner(), bad.value);
+    let receivers = (0..grid.len()).map(|i| Receiver {
+        position: grid.point(i % grid.n1.max(1), i / grid.n1.max(1)),
+        normal,
+    });
+    if let Some(r) = receivers.into_iter().find(|r| light_overflows(scene, *r)) {
+        return format!("{head}: {}", super::not_finite_cause(scene, r));
+    }
+    let largest = g.values.iter().fold(0.0f64, |m, v| m.max(v.abs()));
+    format!(
+        "{head}, though each of its {} values is finite (the largest {}): they are too large to add up or divide in a double (1.8e308); lower the emissions",
+        g.values.len(),
+        format_number(largest)
+    )
+}
+
+/// Why a point's figure `field` is not finite (the horizontal illuminance's normal for
+/// `horizontal`, else the point's own).
+fn point_cause(scene: &Scene, r: Receiver, field: &str) -> String {
+    let normal = if field == "horizontal" {
+        DVec3::Z
+    } else {
+        r.normal
+    };
+    super::not_finite_cause(scene, Receiver { normal, ..r })
+}
+
+/// Whether a light's direct illuminance at `r` is not finite or a light is nearer than
+/// [`super::OVERFLOW_DISTANCE_M`], so that [`super::not_finite_cause`] names it.
+fn light_overflows(scene: &Scene, r: Receiver) -> bool {
+    scene.lights.iter().any(|l| {
+        !l.light.illuminance(r.position, r.normal).is_finite()
+            || l.light
+                .position()
+                .is_some_and(|q| super::distance(q, r.position) < super::OVERFLOW_DISTANCE_M)
+    })
 }
 
 #[cfg(test)]

@@ -20,7 +20,9 @@
 //! [`prepare_with`] report to a [`Progress`] (work, stage, warnings) and stop when it asks.
 
 mod checks;
+mod finite;
 pub(crate) use checks::points_inside_solids;
+pub use finite::{first_non_finite, NonFinite, Step};
 mod kinds;
 mod observers;
 mod prepared;
@@ -74,6 +76,15 @@ pub enum CalcError {
         /// The point's name.
         point: String,
         /// Why ([`not_finite_cause`]).
+        cause: String,
+    },
+    /// Another figure of the results came out NaN or infinite (an observer's, a
+    /// requirement's, the interreflection's, …): where it is in the document.
+    #[error("{place}: a value is not finite ({cause})")]
+    ValueNotFinite {
+        /// The figure's place in the results document (`observers[0].ugr`).
+        place: String,
+        /// The value and what to check.
         cause: String,
     },
     /// The thread pool of [`Options::threads`] could not be started.
@@ -256,7 +267,7 @@ pub fn run_prepared(
         warn(w);
     }
     let spectral = crate::spectral::results(scene, prepared, progress)?;
-    Ok(Results {
+    let results = Results {
         schema: SCHEMA,
         scene: scene.name.clone(),
         quantity: scene.quantity,
@@ -270,7 +281,11 @@ pub fn run_prepared(
         compliance: crate::compliance::evaluate(scene, prepared, progress)?,
         warnings,
         spectral,
-    })
+    };
+    match checks::non_finite_error(scene, &results) {
+        Some(e) => Err(e),
+        None => Ok(results),
+    }
 }
 
 /// Adds a receiver set's shadow counts to the run's.

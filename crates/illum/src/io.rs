@@ -90,6 +90,24 @@ pub struct Text {
     pub cr_only: bool,
 }
 
+/// "a" or "an" before `what` as it is read aloud: "an OBJ", "an EPW weather", "a PNG", "a
+/// scene" (an acronym by its letters' names, a word by its first letter).
+fn article(what: &str) -> &'static str {
+    let word = what.split_whitespace().next().unwrap_or("");
+    let first = word.chars().next().unwrap_or('x');
+    let acronym = word.chars().count() > 1 && word.chars().all(|c| c.is_ascii_uppercase());
+    let vowel = if acronym {
+        "AEFHILMNORSX"
+    } else {
+        "aeiouAEIOU"
+    };
+    if vowel.contains(first) {
+        "an"
+    } else {
+        "a"
+    }
+}
+
 /// Reads at most `limit` bytes of the regular file `path`; `what` names the kind of file in
 /// messages ("scene", "OBJ", "photometric", …). A longer file, a file that is not regular or
 /// one that cannot be read is an error.
@@ -98,8 +116,9 @@ pub fn read_bytes(path: &Path, limit: u64, what: &str) -> Result<Vec<u8>, FileEr
     let meta = std::fs::metadata(path).map_err(|e| fail(format!("cannot read: {e}")))?;
     if !meta.is_file() {
         return Err(fail(format!(
-            "not a regular file ({}): a {what} file must be an ordinary file",
-            file_type_name(&meta)
+            "not a regular file ({}): {} {what} file must be an ordinary file",
+            file_type_name(&meta),
+            article(what)
         )));
     }
     let too_long = || {
@@ -115,7 +134,8 @@ pub fn read_bytes(path: &Path, limit: u64, what: &str) -> Result<Vec<u8>, FileEr
     // The file opened is the one checked (not a device swapped in since).
     if !f.metadata().is_ok_and(|m| m.is_file()) {
         return Err(fail(format!(
-            "not a regular file: a {what} file must be an ordinary file"
+            "not a regular file: {} {what} file must be an ordinary file",
+            article(what)
         )));
     }
     let mut bytes = Vec::new();
@@ -314,6 +334,16 @@ mod tests {
         for p in ["/dev/zero", "/dev/null", "/"] {
             let e = read_bytes(Path::new(p), 16, "test").unwrap_err();
             assert!(e.message.contains("not a regular file"), "{p}: {e}");
+        }
+    }
+
+    #[test]
+    fn the_article_follows_how_the_kind_is_read() {
+        let e = read_bytes(Path::new("/"), 16, "EPW weather").unwrap_err();
+        assert!(e.message.contains(": an EPW weather file must"), "{e}");
+        let cases = [("OBJ", "an"), ("PNG", "a"), ("scene", "a"), ("image", "an")];
+        for (what, want) in cases {
+            assert_eq!(article(what), want, "{what}");
         }
     }
 

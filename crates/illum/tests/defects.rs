@@ -186,7 +186,11 @@ fn obj_vertices_beyond_the_coordinate_bound_are_errors_with_their_line() {
     assert_eq!(placed.surfaces.len(), 1);
     assert_eq!(placed.surfaces[0].faces.len(), 1, "{:?}", placed.warnings);
     let e = scene("100").unwrap_err();
-    assert_eq!((e.line, e.field.as_str()), (11, "[[mesh]] #1: file"), "{e}");
+    assert_eq!(
+        (e.line, e.field.as_str()),
+        (11, "[[mesh]] #1 'm': file"),
+        "{e}"
+    );
     assert!(e.message.contains("beyond ±1e9 m"), "{e}");
     std::fs::remove_dir_all(&d).unwrap();
 }

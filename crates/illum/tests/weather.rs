@@ -560,7 +560,19 @@ fn a_one_day_epw_reads_and_a_wea_file_reads_from_disk() {
     std::fs::remove_file(&p).unwrap();
     assert_eq!(w.unwrap().records.len(), 24);
     let e = Weather::read(Path::new("weather.csv")).unwrap_err();
-    assert!(e.message.contains("expected a .epw"), "{e}");
+    assert!(
+        e.message
+            .contains("expected an EnergyPlus .epw or a Radiance .wea file"),
+        "{e}"
+    );
+    // A directory is called one, not an unknown type (also when named like a file).
+    for dir in ["weather", "weather.epw"] {
+        let d = std::env::temp_dir().join(format!("illum-wdir-{}-{dir}", std::process::id()));
+        std::fs::create_dir_all(&d).unwrap();
+        let e = Weather::read(&d).unwrap_err();
+        std::fs::remove_dir(&d).unwrap();
+        assert!(e.message.starts_with("is a directory"), "{dir}: {e}");
+    }
 }
 
 proptest::proptest! {

@@ -555,8 +555,13 @@ pub fn ase_unreachable(hours: &[super::Hour], o: &metrics::Options, unit: &str) 
             crate::units::format_number(o.ase_threshold_lx),
             crate::units::format_number(o.ase_hours),
         );
+        let few = match sunny {
+            0 => format!("none of the weather file's {occupied} occupied hours has"),
+            1 => format!("only 1 of the weather file's {occupied} occupied hours has"),
+            n => format!("only {n} of the weather file's {occupied} occupied hours have"),
+        };
         format!(
-            "ASE{lx},{h}h is 0 % whatever the room: a sensor counts with more than {h} occupied hours of direct sun above {lx} {unit}, and only {sunny} of the weather file's {occupied} occupied hours have direct normal light above {lx} {unit}"
+            "ASE{lx},{h}h is 0 % whatever the room: a sensor counts with more than {h} occupied hours of direct sun above {lx} {unit}, and {few} direct normal light above {lx} {unit}"
         )
     })
 }
@@ -667,4 +672,50 @@ pub fn run(
     progress.stage("sensors");
     let h = p.illuminance(0..p.sensor_count(), progress)?;
     Ok((p.results(&scene.name, &h)?, h))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// `n` occupied daylit hours, the first `sunny` with 2000 lx of direct normal light.
+    fn hours(n: usize, sunny: usize) -> Vec<super::super::Hour> {
+        (0..n)
+            .map(|k| super::super::Hour {
+                month: 1,
+                day: 1,
+                hour: 12,
+                mid_unix_s: 0.0,
+                occupied: true,
+                sun_elevation_deg: 30.0,
+                direct_normal: if k < sunny { 2000.0 } else { 0.0 },
+                diffuse_horizontal: 100.0,
+            })
+            .collect()
+    }
+
+    #[test]
+    fn the_unreachable_ase_counts_its_sunny_hours_in_words() {
+        let o = metrics::Options::default();
+        let w = |sunny| ase_unreachable(&hours(310, sunny), &o, "lx").unwrap();
+        let tail = "direct normal light above 1000 lx";
+        let want = [
+            (0, "and none of the weather file's 310 occupied hours has "),
+            (
+                1,
+                "and only 1 of the weather file's 310 occupied hours has ",
+            ),
+            (
+                7,
+                "and only 7 of the weather file's 310 occupied hours have ",
+            ),
+        ];
+        for (sunny, words) in want {
+            assert!(
+                w(sunny).ends_with(&format!("{words}{tail}")),
+                "{}",
+                w(sunny)
+            );
+        }
+    }
 }

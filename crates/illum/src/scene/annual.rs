@@ -106,12 +106,12 @@ fn in_range(
     };
     let ok = v >= lo && if hi_open { v < hi } else { v <= hi };
     if !ok {
-        let close = if hi_open { ")" } else { "]" };
+        let upper = if hi_open { "below" } else { "at most" };
         return Err(tb.err_at(
             tb.line_of_key(key),
             key,
             format!(
-                "must be in [{lo}, {hi}{close}, found {}",
+                "must be at least {lo} and {upper} {hi}, found {}",
                 crate::units::format_number(v)
             ),
         ));
@@ -242,12 +242,14 @@ fn patch_points(tb: &Table) -> Result<PatchPoints, SceneError> {
             return Ok(PatchPoints::Adaptive)
         }
         Some((DeValue::String(s), _)) => format!("'{s}'"),
-        Some(_) => match tb.int_opt(key)? {
+        Some((DeValue::Integer(_), _)) => match tb.int_opt(key)? {
             None => return Ok(PatchPoints::Centroid),
             Some(1) => return Ok(PatchPoints::Centroid),
             Some(3) => return Ok(PatchPoints::Gauss),
             Some(n) => n.to_string(),
         },
+        // 3.0, true, a list: the same message as a wrong whole number (not "a whole number").
+        Some((other, _)) => super::value::found(other),
     };
     Err(tb.err_at(
         tb.line_of_key(key),

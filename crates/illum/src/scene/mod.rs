@@ -378,7 +378,7 @@ pub fn parse(text: &str, path: &Path, base_dir: &Path) -> Result<Scene, SceneErr
     let mut room_tasks = Vec::new();
     let mut room_plans = Vec::new();
     for (i, (t, off)) in top.rooms.iter().enumerate() {
-        let tb = Table::new(t, format!("[[room]] #{}", i + 1), *off, &src);
+        let tb = Table::new(t, value::numbered("room", i, t), *off, &src);
         let r = room::parse_room(&tb, i, top.scale, &parsed.lights, parsed.quantity)?;
         surfaces.extend(r.surfaces);
         room_tasks.extend(r.tasks);
@@ -387,7 +387,7 @@ pub fn parse(text: &str, path: &Path, base_dir: &Path) -> Result<Scene, SceneErr
         workplanes.extend(r.workplane);
     }
     for (i, (t, off)) in top.grids.iter().enumerate() {
-        let tb = Table::new(t, format!("[[grid]] #{}", i + 1), *off, &src);
+        let tb = Table::new(t, value::numbered("grid", i, t), *off, &src);
         tb.check_allowed(&GRID_KEYS, "[[grid]]")?;
         grid_kinds.push(kinds::receiver_kind(&tb)?);
         grid_floors.push(None);
@@ -405,13 +405,13 @@ pub fn parse(text: &str, path: &Path, base_dir: &Path) -> Result<Scene, SceneErr
     let mut points = Vec::new();
     let mut point_kinds = Vec::new();
     for (i, (t, off)) in top.points.iter().enumerate() {
-        let tb = Table::new(t, format!("[[point]] #{}", i + 1), *off, &src);
+        let tb = Table::new(t, value::numbered("point", i, t), *off, &src);
         points.push(parse_point(&tb, i, top.scale)?);
         point_kinds.push(kinds::receiver_kind(&tb)?);
     }
     let mut observers = Vec::new();
     for (i, (t, off)) in top.observers.iter().enumerate() {
-        let tb = Table::new(t, format!("[[observer]] #{}", i + 1), *off, &src);
+        let tb = Table::new(t, value::numbered("observer", i, t), *off, &src);
         observers.extend(observer::parse_observers(&tb, i, top.scale)?);
     }
     let mut calc = top.calc;
@@ -422,7 +422,7 @@ pub fn parse(text: &str, path: &Path, base_dir: &Path) -> Result<Scene, SceneErr
     }
     for (kind, tables) in &top.surfaces {
         for (i, (t, off)) in tables.iter().enumerate() {
-            let tb = Table::new(t, format!("[[{}]] #{}", kind.name(), i + 1), *off, &src);
+            let tb = Table::new(t, value::numbered(kind.name(), i, t), *off, &src);
             let s = geometry::parse_surface(&tb, *kind, i, top.scale, base_dir, &mut warnings)?;
             surfaces.push(s);
         }
@@ -432,7 +432,7 @@ pub fn parse(text: &str, path: &Path, base_dir: &Path) -> Result<Scene, SceneErr
         .iter()
         .enumerate()
         .map(|(i, (t, off))| {
-            let tb = Table::new(t, format!("[[viewpoint]] #{}", i + 1), *off, &src);
+            let tb = Table::new(t, value::numbered("viewpoint", i, t), *off, &src);
             viewpoint::parse_viewpoint(&tb, i, top.scale)
         })
         .collect::<Result<Vec<_>, _>>()?;

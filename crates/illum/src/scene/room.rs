@@ -326,7 +326,7 @@ pub(super) fn parse_room(
     let outline = floor(tb, scale)?;
     let z0 = tb.f64_opt("elevation")?.unwrap_or(0.0) * scale;
     let height = tb.positive("height")? * scale;
-    let rho = reflectances(tb, &name)?;
+    let rho = reflectances(tb)?;
     let mut openings = Vec::new();
     let mut skylights = Vec::new();
     for (k, (t, off)) in tb.tables("opening")?.into_iter().enumerate() {
@@ -359,7 +359,7 @@ pub(super) fn parse_room(
     }
     surfaces.extend(panes(tb, &name, &outline, z0, &openings)?);
     surfaces.extend(skylight_panes(&name, z0 + height, &skylights));
-    let workplane = match tb.sub_table("workplane", format!("[[room]] '{name}' workplane"))? {
+    let workplane = match tb.sub_table("workplane", format!("{}: workplane", tb.label))? {
         Some(wtb) => Some(workplane(&wtb, &name, &outline, z0, height, scale, lights)?),
         None => None,
     };
@@ -437,8 +437,8 @@ fn floor(tb: &Table, scale: f64) -> Result<Outline, SceneError> {
 }
 
 /// `reflectance = { floor, walls, ceiling }`, each at least 0 and below 1.
-fn reflectances(tb: &Table, name: &str) -> Result<[f64; 3], SceneError> {
-    let label = format!("[[room]] '{name}' reflectance");
+fn reflectances(tb: &Table) -> Result<[f64; 3], SceneError> {
+    let label = format!("{}: reflectance", tb.label);
     let Some(rtb) = tb.sub_table("reflectance", label)? else {
         return Err(tb.err(
             "reflectance",

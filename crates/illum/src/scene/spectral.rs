@@ -80,7 +80,7 @@ pub(super) fn parse_setup(
         setup.criteria = criteria(&tb)?;
     }
     for (i, (g, off)) in t.grids.iter().enumerate() {
-        let tb = Table::new(g, format!("[[grid]] #{}", i + 1), *off, src);
+        let tb = Table::new(g, super::value::numbered("grid", i, g), *off, src);
         setup
             .grids
             .push(setup.all || tb.bool_opt("spectral")?.unwrap_or(false));
@@ -99,7 +99,12 @@ pub(super) fn parse_setup(
     for (i, (l, off)) in t.lights.iter().enumerate() {
         let ty = Table::new(l, String::new(), *off, src).str_opt("type")?;
         let ty = ty.unwrap_or_default();
-        let tb = Table::new(l, format!("[[light]] #{} ({ty})", i + 1), *off, src);
+        let tb = Table::new(
+            l,
+            format!("{} ({ty})", super::value::numbered("light", i, l)),
+            *off,
+            src,
+        );
         let name = tb
             .str_opt("name")?
             .unwrap_or_else(|| format!("light {}", i + 1));
@@ -112,7 +117,7 @@ pub(super) fn parse_setup(
     let mut k = 0;
     for (kind, tables) in t.surfaces {
         for (i, (s, off)) in tables.iter().enumerate() {
-            let tb = Table::new(s, format!("[[{}]] #{}", kind.name(), i + 1), *off, src);
+            let tb = Table::new(s, super::value::numbered(kind.name(), i, s), *off, src);
             let r = match surfaces.get_mut(k) {
                 Some(surface) => reflectance_spectrum(&tb, base, surface, warnings)?,
                 None => None,

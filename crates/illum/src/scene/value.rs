@@ -194,6 +194,25 @@ pub(crate) fn unknown_key_message(name: &str, what: &str, allowed: &[&str], more
     )
 }
 
+/// The label of the `i`-th (from 0) `[[kind]]` table `t` in messages: `[[box]] #1`, with
+/// its name when it has one, `[[box]] #1 'desk'` (escaped, cut at 40 characters), so that a
+/// named solid, room, grid, … is found by its name and its place.
+pub(crate) fn numbered(kind: &str, i: usize, t: &DeTable) -> String {
+    let label = format!("[[{kind}]] #{}", i + 1);
+    let name = t
+        .iter()
+        .find(|(k, _)| k.get_ref().as_ref() == "name")
+        .map(|(_, v)| v.get_ref());
+    match name {
+        Some(DeValue::String(s)) if !s.trim().is_empty() => {
+            let cut: String = s.chars().take(40).collect();
+            let more = if s.chars().count() > 40 { "…" } else { "" };
+            format!("{label} '{}{more}'", crate::io::printable(&cut))
+        }
+        _ => label,
+    }
+}
+
 /// A table being read: its label for messages ("[[light]] #2"), its line and the keys used.
 pub(crate) struct Table<'a, 'i> {
     pub table: &'a DeTable<'i>,

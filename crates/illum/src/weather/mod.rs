@@ -371,12 +371,18 @@ impl Weather {
             .extension()
             .and_then(|e| e.to_str())
             .map(str::to_ascii_lowercase);
+        if path.is_dir() {
+            return Err(FileError::whole(
+                path,
+                "is a directory: give a weather file in it, an EnergyPlus .epw or a Radiance .wea",
+            ));
+        }
         match ext.as_deref() {
             Some("epw") => epw::read(path),
             Some("wea") => wea::read(path, wea::DEFAULT_YEAR),
             _ => Err(FileError::whole(
                 path,
-                "unknown weather file type: expected a .epw (EnergyPlus) or .wea (Radiance) file",
+                "unknown weather file type: expected an EnergyPlus .epw or a Radiance .wea file",
             )),
         }
     }

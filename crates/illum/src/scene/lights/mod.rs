@@ -23,7 +23,7 @@ mod tube;
 mod uberlight;
 
 use super::maintenance::{maintenance_factor, MAINTENANCE_KEYS};
-use super::value::{alias, unknown_key_message, Table};
+use super::value::{alias, numbered, unknown_key_message, Table};
 use super::{Quantity, SceneError, SceneLight};
 use crate::light::{Light, LightKind, LightOrigin};
 use crate::photometry::Luminaire;
@@ -397,7 +397,7 @@ pub(super) fn parse_lights(
         base,
     };
     for (i, (t, off)) in arrays.iter().enumerate() {
-        let tb = Table::new(t, format!("[[array]] #{}", i + 1), *off, src);
+        let tb = Table::new(t, numbered("array", i, t), *off, src);
         let name = tb
             .str_opt("name")?
             .unwrap_or_else(|| format!("array {}", i + 1));
@@ -423,7 +423,7 @@ fn read_light<'a, 'i>(
     i: usize,
     src: &'a super::value::Source<'a>,
 ) -> Result<Reader<'a, 'i>, SceneError> {
-    let probe = Table::new(t, format!("[[light]] #{}", i + 1), off, src);
+    let probe = Table::new(t, numbered("light", i, t), off, src);
     let name = probe.str_req("type")?;
     let ty = light_type(&name).ok_or_else(|| {
         let names: Vec<&str> = LIGHT_TYPES.iter().map(LightType::name).collect();
@@ -436,7 +436,7 @@ fn read_light<'a, 'i>(
             ),
         )
     })?;
-    let tb = Table::new(t, format!("[[light]] #{} ({name})", i + 1), off, src);
+    let tb = Table::new(t, format!("{} ({name})", numbered("light", i, t)), off, src);
     tb.str_req("type")?;
     let allowed = ty.allowed_keys();
     // Emission keys the type does not take get their own message (in `emission`).

@@ -269,6 +269,18 @@ fn blank_and_empty_paths_name_their_option() {
             &["annual", &scene, "--weather", ""][..],
             "empty path for --weather: give a weather file (.epw or .wea)",
         ),
+        // It got clap's "a value is required for '--output <OUTPUT>'".
+        (
+            &["spectrum", "plot", "cie:D65", "-o", ""][..],
+            "empty output path for -o/--output: give a picture's file name (.svg or .png)",
+        ),
+        (
+            &[
+                "spectrum", "export", "cie:D65", "--from", "400", "--to", "500", "--step", "10",
+                "-o", "",
+            ][..],
+            "empty output path for -o/--output: give a CSV file name",
+        ),
     ] {
         let o = illum(args);
         let e = stderr(&o);
@@ -296,4 +308,19 @@ fn an_unknown_top_level_key_is_called_a_key() {
     assert!(!e.contains("[junk]") && !e.contains("unknown table"), "{e}");
     // `junk` is three letters from `task` out of four: no "did you mean [[task]]?".
     assert!(!e.contains("did you mean"), "{e}");
+}
+
+/// `--weather DIR` says the path is a directory (it said "unknown weather file type"), exit 1.
+#[test]
+fn a_weather_directory_is_called_one() {
+    let (d, scene) = tiny_scene("weather_dir");
+    let o = illum(&["annual", &scene, "--weather", d.to_str().unwrap()]);
+    let e = stderr(&o);
+    assert_eq!(o.status.code(), Some(1), "{e}");
+    assert!(
+        e.contains(
+            ": is a directory: give a weather file in it, an EnergyPlus .epw or a Radiance .wea"
+        ),
+        "{e}"
+    );
 }

@@ -7,6 +7,7 @@ use illum::units::format_number;
 
 /// `illum spectrum export`.
 pub(super) fn run(a: &ExportArgs) -> CliResult {
+    output::refuse_empty_option(&a.output, "-o/--output", "a CSV file name")?;
     let inputs = file_inputs(std::slice::from_ref(&a.spec));
     output::check_output_file(&a.output, a.force, &inputs)?;
     let s = load(&a.spec)?;

@@ -5,6 +5,7 @@ mod info;
 mod plot;
 
 use crate::error::{CliError, CliResult};
+use crate::output;
 use clap::{Args, Subcommand, ValueEnum};
 use illum::spectrum::{parse_spec, Spectrum};
 use std::path::{Path, PathBuf};
@@ -53,7 +54,7 @@ struct PlotArgs {
     #[arg(required = true)]
     specs: Vec<String>,
     /// Output picture: .svg or .png.
-    #[arg(short, long)]
+    #[arg(short, long, value_parser = output::any_path())]
     output: PathBuf,
     /// Scale each spectrum to 100 at this wavelength (nm).
     #[arg(long, value_name = "NM")]
@@ -89,7 +90,7 @@ struct ExportArgs {
     #[arg(long, value_name = "NM")]
     normalize: Option<f64>,
     /// Output CSV file.
-    #[arg(short, long)]
+    #[arg(short, long, value_parser = output::any_path())]
     output: PathBuf,
     /// Replace the output if it exists.
     #[arg(long)]

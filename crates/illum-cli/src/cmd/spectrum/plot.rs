@@ -27,6 +27,11 @@ fn parse_range(s: &str) -> CliResult<(f64, f64)> {
 
 /// `illum spectrum plot`.
 pub(super) fn run(a: &PlotArgs) -> CliResult {
+    output::refuse_empty_option(
+        &a.output,
+        "-o/--output",
+        "a picture's file name (.svg or .png)",
+    )?;
     let format = ImageFormat::from_path(&a.output).map_err(CliError::usage)?;
     let inputs = file_inputs(&a.specs);
     output::check_output_file(&a.output, a.force, &inputs)?;

@@ -291,26 +291,43 @@ fn refuse_blank(path: &Path, what: &str, option: &str, wanted: &str) -> CliResul
     Ok(())
 }
 
+/// The files in a directory that look like an `--out` set's but that this run does not
+/// write ([`stale_files`]).
+#[derive(Clone, Debug, Default, PartialEq, Eq)]
+pub struct Stale {
+    /// Their names, sorted.
+    pub names: Vec<String>,
+    /// How many more there are whose names are not UTF-8 (matched by their lossy form; not
+    /// listed, a terminal could not show them).
+    pub not_utf8: usize,
+}
+
 /// The files in `dir` that look like an `--out` set's (`is_set_file(dir, name)`) but are not
-/// among the names this run writes (`written`): another scene's grids, or grids this scene
-/// no longer has, left by an earlier run; sorted. They are never removed (they may be the
-/// user's), only named by [`stale_warning`].
+/// among the names this run writes (`written`): another scene's grids, grids this scene no
+/// longer has, or the user's own files of such names. They are never removed, only named by
+/// [`stale_warning`]; names that are not UTF-8 are counted.
 pub fn stale_files(
     dir: &Path,
     written: &[String],
     is_set_file: &dyn Fn(&Path, &str) -> bool,
-) -> Vec<String> {
+) -> Stale {
     let Ok(entries) = fs::read_dir(dir) else {
-        return Vec::new();
+        return Stale::default();
     };
-    let mut names: Vec<String> = entries
-        .filter_map(Result::ok)
-        .filter(|e| e.file_type().is_ok_and(|t| t.is_file()))
-        .filter_map(|e| e.file_name().into_string().ok())
-        .filter(|n| is_set_file(dir, n) && !written.contains(n))
-        .collect();
-    names.sort();
-    names
+    let mut stale = Stale::default();
+    for e in entries.filter_map(Result::ok) {
+        if !e.file_type().is_ok_and(|t| t.is_file()) {
+            continue;
+        }
+        match e.file_name().into_string() {
+            Ok(n) if is_set_file(dir, &n) && !written.contains(&n) => stale.names.push(n),
+            Ok(_) => {}
+            Err(raw) if is_set_file(dir, &raw.to_string_lossy()) => stale.not_utf8 += 1,
+            Err(_) => {}
+        }
+    }
+    stale.names.sort();
+    stale
 }
 
 /// Whether `name` in `dir` is a file of an `--out` set of `illum calc` or `illum annual`
@@ -323,24 +340,48 @@ pub fn is_any_set_file(dir: &Path, name: &str) -> bool {
 /// The most [`stale_files`] a warning names; the rest are counted.
 const STALE_SHOWN: usize = 6;
 
-/// The warning for [`stale_files`] in `dir`: "out: 3 files of an earlier run are not part of
-/// this run's set and stay as they were: a.csv, a_false_colour.png, a_isolux.svg; …".
-pub fn stale_warning(dir: &Path, names: &[String]) -> Option<String> {
-    if names.is_empty() {
+/// The warning for [`stale_files`] in `dir`, which does not claim where they came from:
+/// "out: 3 files in it not written by this run, named like an --out set's, stay as they
+/// were: a.csv, a_false_colour.png, a_isolux.svg; …".
+pub fn stale_warning(dir: &Path, stale: &Stale) -> Option<String> {
+    let names = &stale.names;
+    let n = names.len() + stale.not_utf8;
+    if n == 0 {
         return None;
     }
-    let shown = names[..names.len().min(STALE_SHOWN)].join(", ");
-    let more = match names.len().saturating_sub(STALE_SHOWN) {
-        0 => String::new(),
-        n => format!(" and {n} more"),
+    let mut list = names[..names.len().min(STALE_SHOWN)].join(", ");
+    let mut more = Vec::new();
+    if names.len() > STALE_SHOWN {
+        more.push(format!("{} more", names.len() - STALE_SHOWN));
+    }
+    if stale.not_utf8 > 0 {
+        let whose = if stale.not_utf8 == 1 {
+            "whose name is"
+        } else {
+            "whose names are"
+        };
+        more.push(format!("{} {whose} not UTF-8", stale.not_utf8));
+    }
+    for (k, m) in more.iter().enumerate() {
+        let sep = if list.is_empty() {
+            ""
+        } else if k == 0 {
+            " and "
+        } else {
+            ", and "
+        };
+        list.push_str(sep);
+        list.push_str(m);
+    }
+    let (stay, were) = if n == 1 {
+        ("stays", "it was")
+    } else {
+        ("stay", "they were")
     };
     Some(format!(
-        "{}: {} of an earlier run {} not part of this run's set and {} as {} were: {shown}{more}; remove them, or write into an empty directory, so as not to mix them up with this run's",
+        "{}: {} in it not written by this run, named like an --out set's, {stay} as {were}: {list}; remove them, or write into an empty directory, so as not to mix them up with this run's",
         dir.display(),
-        illum::units::count(names.len(), "file", "files"),
-        if names.len() == 1 { "is" } else { "are" },
-        if names.len() == 1 { "stays" } else { "stay" },
-        if names.len() == 1 { "it" } else { "they" },
+        illum::units::count(n, "file", "files"),
     ))
 }
 

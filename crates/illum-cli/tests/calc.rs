@@ -731,7 +731,9 @@ fn huge_values_print_as_exponents_and_no_flux_has_no_minus_sign() {
 }
 
 /// `--out DIR` into a directory holding another scene's set warns, naming the files this
-/// run does not write (they stay: they may be the user's); a file no set writes is not named.
+/// run does not write (they stay: they may be the user's, so the warning does not say they
+/// are an earlier run's); a file no set writes is not named; names that are not UTF-8 are
+/// counted.
 #[test]
 fn out_names_another_runs_files_left_in_the_directory() {
     let d = tmpdir("stale");
@@ -756,14 +758,14 @@ fn out_names_another_runs_files_left_in_the_directory() {
     };
     let o = run("left");
     assert!(o.status.success(), "{}", stderr(&o));
-    assert!(!stderr(&o).contains("earlier run"), "{}", stderr(&o));
+    assert!(!stderr(&o).contains("not written by"), "{}", stderr(&o));
     std::fs::write(out.join("notes.csv"), "mine\n").unwrap();
     let o = run("right");
     let e = stderr(&o);
     assert!(o.status.success(), "{e}");
     assert!(
         e.contains(&format!(
-            "illum: warning: {}: 3 files of an earlier run are not part of this run's set and stay as they were: left.csv, left_false_colour.png, left_isolux.svg; remove them",
+            "illum: warning: {}: 3 files in it not written by this run, named like an --out set's, stay as they were: left.csv, left_false_colour.png, left_isolux.svg; remove them",
             out.display()
         )),
         "{e}"
@@ -774,9 +776,10 @@ fn out_names_another_runs_files_left_in_the_directory() {
         serde_json::from_str(&std::fs::read_to_string(out.join("results.json")).unwrap()).unwrap();
     let warnings = doc["warnings"].as_array().expect("warnings");
     assert!(
-        warnings
-            .iter()
-            .any(|w| w.as_str().unwrap().contains("3 files of an earlier run")),
+        warnings.iter().any(|w| w
+            .as_str()
+            .unwrap()
+            .contains("3 files in it not written by this run")),
         "{warnings:?}"
     );
     // An `illum annual` set's files (NAME_annual.csv, its maps) are named too.
@@ -786,6 +789,21 @@ fn out_names_another_runs_files_left_in_the_directory() {
     let e = stderr(&o);
     assert!(o.status.success(), "{e}");
     assert!(e.contains("south_annual.csv, south_da.png"), "{e}");
+    // A set file's name that is not UTF-8 is counted (it was left out of the list and the
+    // count).
+    #[cfg(unix)]
+    {
+        use std::os::unix::ffi::OsStrExt;
+        let raw = std::ffi::OsStr::from_bytes(b"caf\xe9_isolux.svg");
+        std::fs::write(out.join(raw), "x").unwrap();
+        let o = run("right");
+        let e = stderr(&o);
+        assert!(
+            e.contains("6 files in it not written by this run")
+                && e.contains("south_da.png and 1 whose name is not UTF-8; remove them"),
+            "{e}"
+        );
+    }
     let _ = std::fs::remove_dir_all(&d);
 }
 

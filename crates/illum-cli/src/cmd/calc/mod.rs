@@ -73,7 +73,7 @@ pub fn run(a: &CalcArgs) -> CliResult {
         }
         output::check_output_file(Path::new(f), a.force, &inputs)?;
     }
-    // The warning about an earlier run's files in `--out`, also kept in the results.
+    // The warning about files in `--out` this run does not write, also kept in the results.
     let mut stale_warning = None;
     if let Some(dir) = &a.out {
         output::check_output_dir(dir, &inputs)?;

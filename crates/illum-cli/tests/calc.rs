@@ -808,22 +808,81 @@ fn out_names_another_runs_files_left_in_the_directory() {
 }
 
 /// A grid name longer than the summary's 32-column name field widens it: the heading and
-/// the row keep their columns in line (a 42-character name pushed the row's figures right).
+/// the row keep their columns in line (a 42-character name pushed the row's figures right),
+/// by display width (a CJK character takes two columns), also in the points' table (it
+/// padded by characters: a CJK point name pushed its value right).
 #[test]
 fn a_long_grid_name_keeps_the_summary_in_line() {
+    use unicode_width::UnicodeWidthStr;
     let d = tmpdir("long_name");
     let p = d.join("long.toml");
-    let name = "ground floor open plan workplane, east wing";
-    std::fs::write(
-        &p,
-        format!("[[light]]\ntype = \"point\"\nposition = [0.5, 0.5, 2]\nintensity_cd = 100\n\n[[grid]]\nname = \"{name}\"\ncorner = [0, 0, 0]\nedge1 = [1, 0, 0]\nedge2 = [0, 1, 0]\npoints = [2, 2]\n"),
-    )
-    .unwrap();
+    for name in [
+        "ground floor open plan workplane, east wing",
+        "東棟一階 open plan 作業面 east wing",
+    ] {
+        std::fs::write(
+            &p,
+            format!("[[light]]\ntype = \"point\"\nposition = [0.5, 0.5, 2]\nintensity_cd = 100\n\n[[grid]]\nname = \"{name}\"\ncorner = [0, 0, 0]\nedge1 = [1, 0, 0]\nedge2 = [0, 1, 0]\npoints = [2, 2]\n\n[[point]]\nname = \"{name}\"\nposition = [0.5, 0.5, 0]\n"),
+        )
+        .unwrap();
+        let o = illum(&["calc", p.to_str().unwrap(), "--quiet"]);
+        let t = stdout(&o);
+        assert!(o.status.success(), "{}", stderr(&o));
+        for heading in ["grid ", "point "] {
+            let at = t
+                .lines()
+                .position(|l| l.starts_with(heading))
+                .expect("heading");
+            let lines: Vec<&str> = t.lines().collect();
+            let row = lines[at + 1];
+            assert!(row.starts_with(name), "{t}");
+            assert_eq!(lines[at].width(), row.width(), "{heading}: {t}");
+        }
+    }
+    let _ = std::fs::remove_dir_all(&d);
+}
+
+/// Two CJK grid names both fall back to `grid` (`grid.csv`, `grid_.csv`): a warning, also
+/// in results.json, says which grid went to which file (nothing said so).
+#[test]
+fn grids_renamed_for_their_files_are_named_in_a_warning() {
+    let d = tmpdir("cjk_names");
+    let p = d.join("cjk.toml");
+    let grid = |name: &str, z: f64| {
+        format!("[[grid]]\nname = \"{name}\"\ncorner = [0, 0, {z}]\nedge1 = [1, 0, 0]\nedge2 = [0, 1, 0]\npoints = [2, 2]\n\n")
+    };
+    let text = format!(
+        "[[light]]\ntype = \"point\"\nposition = [0.5, 0.5, 2]\nintensity_cd = 100\n\n{}{}{}",
+        grid("会议室", 0.0),
+        grid("办公室", 0.5),
+        grid("desk", 0.8)
+    );
+    std::fs::write(&p, text).unwrap();
+    let out = d.join("out");
+    let o = illum(&[
+        "calc",
+        p.to_str().unwrap(),
+        "--out",
+        out.to_str().unwrap(),
+        "--quiet",
+    ]);
+    let e = stderr(&o);
+    assert!(o.status.success(), "{e}");
+    let want = "file names: grid '会议室' → grid.csv, grid '办公室' → grid_.csv (a name with no ASCII letter or digit";
+    assert!(e.contains(&format!("illum: warning: {want}")), "{e}");
+    assert!(!e.contains("'desk' →"), "{e}");
+    assert!(out.join("grid.csv").is_file() && out.join("grid_.csv").is_file());
+    let doc: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(out.join("results.json")).unwrap()).unwrap();
+    let warnings = doc["warnings"].as_array().expect("warnings");
+    assert!(
+        warnings
+            .iter()
+            .any(|w| w.as_str().unwrap().starts_with(want)),
+        "{warnings:?}"
+    );
+    // Without --out no file is written, and nothing is said.
     let o = illum(&["calc", p.to_str().unwrap(), "--quiet"]);
-    let t = stdout(&o);
-    assert!(o.status.success(), "{}", stderr(&o));
-    let head = t.lines().find(|l| l.starts_with("grid ")).expect("heading");
-    let row = t.lines().find(|l| l.starts_with(name)).expect("row");
-    assert_eq!(head.chars().count(), row.chars().count(), "{t}");
+    assert!(!stderr(&o).contains("file names:"), "{}", stderr(&o));
     let _ = std::fs::remove_dir_all(&d);
 }

@@ -155,6 +155,16 @@ fn base_names(scene: &Scene) -> Vec<String> {
         .collect()
 }
 
+/// [`crate::cmd::calc::files::renamed_warning`] for `illum annual --out`'s grids and points.
+pub fn renamed_sensors(scene: &Scene) -> Option<String> {
+    let grids = scene.grids.iter().map(|g| ("grid", g.name.as_str()));
+    let points = scene.points.iter().map(|p| ("point", p.name.as_str()));
+    let names: Vec<(&str, &str)> = grids.chain(points).collect();
+    crate::cmd::calc::files::renamed_warning(&names, &base_names(scene), &|b| {
+        format!("{b}_annual.csv")
+    })
+}
+
 /// Whether `name` is a file an `--out` set of `illum annual` writes for a grid or point:
 /// `NAME_annual.csv` or a map `NAME_da.svg`, `NAME_udi.png`, … (for
 /// [`crate::output::stale_files`]; `dir` is not needed).

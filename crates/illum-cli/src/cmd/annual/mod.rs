@@ -87,6 +87,11 @@ pub fn run(a: &AnnualArgs) -> CliResult {
             }
         }
     }
+    // Grids whose files are not named after them (a fallback or a suffix): which is which.
+    let renamed = a.out.as_ref().and_then(|_| files::renamed_sensors(&scene));
+    if let Some(w) = &renamed {
+        stderr_line!("illum: warning: {}", illum::io::printable(w));
+    }
     let options = scene.annual.unwrap_or_default();
     let bar = Bar::new(a.quiet);
     for w in scene.warnings.iter() {
@@ -123,6 +128,7 @@ pub fn run(a: &AnnualArgs) -> CliResult {
     bar.finish();
     let (prepared, mut results, matrices) = computed?;
     results.warnings.extend(stale_warning);
+    results.warnings.extend(renamed);
     let json_text =
         serde_json::to_string(&results).map_err(|e| CliError::input(e.to_string()))? + "\n";
     if a.json.as_deref() != Some("-") {

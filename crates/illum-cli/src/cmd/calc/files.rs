@@ -244,6 +244,43 @@ pub(crate) fn file_name(name: &str) -> String {
     }
 }
 
+/// The warning for the grids (or points) whose files are not named after their own name
+/// made safe ([`file_name`]): the fallback `grid` of a name with no ASCII letter or digit
+/// (CJK names), or a `_` added to keep two names apart. `names` are (what, name) —
+/// ("grid", "会议室") — with their `bases` (the base file names, in the same order) and
+/// `first` the first file a base gives ("grid.csv"); `None` when none is renamed.
+pub(crate) fn renamed_warning(
+    names: &[(&str, &str)],
+    bases: &[String],
+    first: &dyn Fn(&str) -> String,
+) -> Option<String> {
+    let safe = |n: &str| n.chars().any(|c| c.is_ascii_alphanumeric());
+    let renamed: Vec<String> = names
+        .iter()
+        .zip(bases)
+        .filter(|((_, n), b)| !safe(n) || file_name(n) != **b)
+        .map(|((what, n), b)| format!("{what} '{}' → {}", illum::io::printable(n), first(b)))
+        .collect();
+    (!renamed.is_empty()).then(|| {
+        format!(
+            "file names: {} (a name with no ASCII letter or digit is written as \"grid\", and a name another one's files already have gets a \"_\" added; see docs/cli.md)",
+            renamed.join(", ")
+        )
+    })
+}
+
+/// [`renamed_warning`] for `illum calc --out`'s grids.
+pub fn renamed_grids(scene: &Scene, surfaces: bool) -> Option<String> {
+    let names: Vec<(&str, &str)> = scene
+        .grids
+        .iter()
+        .map(|g| ("grid", g.name.as_str()))
+        .collect();
+    renamed_warning(&names, &base_names(scene, surfaces), &|b| {
+        format!("{b}.csv")
+    })
+}
+
 /// The grid's CSV: a comment line, then x, y, z and the total value per point, with
 /// interreflection the direct and indirect parts, for a daylight-factor grid the DF in %,
 /// and `excluded` (1 for a point off the floor or inside a solid, left out of the figures).

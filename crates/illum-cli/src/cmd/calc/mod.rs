@@ -89,6 +89,14 @@ pub fn run(a: &CalcArgs) -> CliResult {
             }
         }
     }
+    // Grids whose files are not named after them (a fallback or a suffix): which is which.
+    let renamed = a
+        .out
+        .as_ref()
+        .and_then(|_| files::renamed_grids(&scene, scene.interreflection()));
+    if let Some(w) = &renamed {
+        stderr_line!("illum: warning: {}", illum::io::printable(w));
+    }
     let bar = progress::Bar::new(a.quiet);
     let options = Options::default();
     let computed = calc::prepare_with(&scene, &options, &bar).and_then(|prepared| {
@@ -97,6 +105,7 @@ pub fn run(a: &CalcArgs) -> CliResult {
     bar.finish();
     let (prepared, mut results) = computed.map_err(calc_error)?;
     results.warnings.extend(stale_warning);
+    results.warnings.extend(renamed);
     // The document is formatted only when something writes it (formatting a large grid's
     // values is a noticeable part of a run).
     // `--json FILE` alone: the same bytes, the values formatted in parallel (`json`).

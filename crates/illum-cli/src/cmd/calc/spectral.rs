@@ -3,6 +3,7 @@
 //! (false-colour melanopic EDI and CCT per spectral grid).
 
 use super::files::oriented;
+use crate::cmd::annual::summary::pad;
 use crate::error::{CliError, CliResult};
 use illum::illuminance::CalcGrid;
 use illum::io::printable;
@@ -33,9 +34,9 @@ pub fn summary(t: &mut String, r: &SpectralResults) {
     for l in &r.lights {
         let _ = writeln!(
             t,
-            "{:<32} {:<28} {:>7} {:>7}",
-            printable(&l.name),
-            printable(&l.spectrum),
+            "{} {} {:>7} {:>7}",
+            pad(&printable(&l.name), 32),
+            pad(&printable(&l.spectrum), 28),
             opt(l.incident.melanopic_der, 3),
             opt(l.incident.cct_k, 0)
         );
@@ -43,8 +44,8 @@ pub fn summary(t: &mut String, r: &SpectralResults) {
     for g in &r.grids {
         let _ = writeln!(
             t,
-            "{:<32} lux avg {:.1}, m-EDI avg {:.1} lx, min {:.1} lx",
-            printable(&g.name),
+            "{} lux avg {:.1}, m-EDI avg {:.1} lx, min {:.1} lx",
+            pad(&printable(&g.name), 32),
             g.illuminance_lx.iter().sum::<f64>() / g.illuminance_lx.len().max(1) as f64,
             g.mean_melanopic_edi_lx,
             g.min_melanopic_edi_lx
@@ -110,8 +111,8 @@ pub fn summary(t: &mut String, r: &SpectralResults) {
 fn row(t: &mut String, label: &str, i: &Incident) {
     let _ = writeln!(
         t,
-        "{:<44} {:>10.1} {:>10.1} {:>7} {:>7} {:>8}",
-        label,
+        "{} {:>10.1} {:>10.1} {:>7} {:>7} {:>8}",
+        pad(label, 44),
         i.illuminance_lx,
         i.edi_lx.melanopic,
         opt(i.melanopic_der, 3),

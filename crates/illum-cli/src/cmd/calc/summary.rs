@@ -132,7 +132,7 @@ fn points(t: &mut String, points: &[PointResult], unit: &str) {
     }
     let _ = writeln!(t, "{:<45} {:>10}", "point", unit);
     for p in points {
-        let _ = write!(t, "{:<45} {:>10}", printable(&p.name), f1(p.value));
+        let _ = write!(t, "{} {:>10}", pad(&printable(&p.name), 45), f1(p.value));
         if let (Some(d), Some(i)) = (p.direct, p.indirect) {
             let _ = write!(t, "   ({} direct + {} indirect)", f1(d), f1(i));
         }
@@ -195,7 +195,7 @@ fn check(t: &mut String, c: &CheckResult) {
     );
     for a in &c.areas {
         let parts: Vec<String> = a.verdicts.iter().map(verdict).collect();
-        let _ = writeln!(t, "  {:<24} {}", a.area.name(), parts.join(", "));
+        let _ = writeln!(t, "  {} {}", pad(a.area.name(), 24), parts.join(", "));
     }
     for n in &c.notes {
         let _ = writeln!(t, "  note: {n}");
@@ -271,8 +271,8 @@ fn interreflection(t: &mut String, ir: &Interreflection, flux: &str) {
     for s in &ir.surfaces {
         let _ = writeln!(
             t,
-            "{:<32} {:>6} {:>9.2} {:>10} {:>10} {:>10}",
-            printable(&s.name),
+            "{} {:>6} {:>9.2} {:>10} {:>10} {:>10}",
+            pad(&printable(&s.name), 32),
             s.side.name(),
             s.area_m2,
             f1(s.illuminance),

@@ -1,6 +1,7 @@
 //! The summary's lines for a designer's figures: receiver kinds and modelling ratios,
 //! observers' glare ratings, and whether the checked values are maintained values.
 
+use crate::cmd::annual::summary::pad;
 use illum::calc::{GridResults, ObserverResult, PointResult, Results};
 use illum::io::printable;
 use illum::units::format_fixed;
@@ -53,8 +54,8 @@ pub fn observers(t: &mut String, observers: &[ObserverResult]) {
             .map_or("—".to_string(), |l| format_fixed(l, 1));
         let _ = write!(
             t,
-            "{:<32} {:>6} {:>12} {:>11}",
-            printable(&o.name),
+            "{} {:>6} {:>12} {:>11}",
+            pad(&printable(&o.name), 32),
             ugr,
             lb,
             o.luminaires.len()

@@ -155,7 +155,7 @@ fn the_ase_map_marks_the_limit_of_250_hours(out: &Path) {
     let dots = svg.matches("fill=\"#000000\" stroke=\"#ffffff\"").count();
     assert_eq!(dots, over);
     let note = format!(
-        "black dashed line: 250 h, the ASE limit; black dots: the {over} of 96 sensors with more than 250 h (those ASE counts)"
+        "black dashes on a white line: 250 h, the ASE limit; black dots: the {over} of 96 sensors with more than 250 h (those ASE counts)"
     );
     assert!(svg.contains(&note), "no note '{note}'");
     assert!(svg.contains(">250 h</text>"), "no tick on the colour bar");

@@ -59,6 +59,10 @@ fn a_partial_year_is_warned_in_the_results() {
     let h = p.illuminance(0..p.sensor_count(), &Silent).unwrap();
     let r = p.results(&sc.name, &h).unwrap();
     assert_eq!(r.weather.hours, 144);
+    // results.json flags it (`partial_year`, docs/cli.md), not only by `hours` and a warning.
+    assert!(r.partial_year);
+    let doc = serde_json::to_value(&r).unwrap();
+    assert_eq!(doc["partial_year"], serde_json::Value::Bool(true));
     let want = "the weather file covers 144 hours (6 days), not a year's 8760";
     assert!(
         r.warnings.iter().any(|x| x.starts_with(want)),

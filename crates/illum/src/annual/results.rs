@@ -95,6 +95,10 @@ pub struct AnnualResults {
     pub unit: &'static str,
     /// The weather.
     pub weather: WeatherSummary,
+    /// Whether the weather file covers fewer than a year's [`YEAR_HOURS`] (8760) records:
+    /// the figures are then over those hours only, not annual metrics (the warnings say so
+    /// too, as they say when a file holds more than a leap year).
+    pub partial_year: bool,
     /// The options used.
     pub options: AnnualOptions,
     /// Sizes.
@@ -484,6 +488,7 @@ impl<'a> Gather<'a> {
             scene: scene_name.to_string(),
             unit: p.quantity().unit(),
             weather: p.weather_summary.clone(),
+            partial_year: p.weather_summary.hours < YEAR_HOURS,
             options: *p.options(),
             discretisation: Discretisation {
                 sky_nodes: p.options().sky.len(),

@@ -129,7 +129,7 @@ fn ase_mark(kept: &[f64], o: &illum::annual::Options) -> (String, String) {
             kept.len()
         ),
     };
-    let note = format!("black dashed line: {limit} h, the ASE limit; {dots}");
+    let note = format!("black dashes on a white line: {limit} h, the ASE limit; {dots}");
     (format!("{limit} h"), note)
 }
 

@@ -331,6 +331,7 @@ mod tests {
                 occupied_hours: hours * 10 / 24,
                 lit_hours: hours / 2,
             },
+            partial_year: hours < 8760,
             options: AnnualOptions::default(),
             discretisation: Discretisation {
                 sky_nodes: 1,

@@ -1,8 +1,9 @@
 //! docs/cli.md's `illum calc --json` example is true: it is the document of
 //! `examples/office.toml` shortened, so its top-level keys are the run's, and every
-//! number it quotes (`"key": 1.23`, or an array's first element `"key": [1.23, …]`) is the
-//! run's value of some field of that name, rounded to the decimals the example prints (it was
-//! stale: "mean": 279.35 where the run gives 329.08).
+//! number it quotes (`"key": 1.23`, or an array's elements `"key": [1.23, …]`) is the run's
+//! value of that field at that place (the first grid's `mean` against the first grid's, not
+//! any `mean`), rounded to the decimals the example prints (it was stale: "mean": 279.35
+//! where the run gives 329.08).
 
 mod common;
 use common::{illum, json, repo};
@@ -20,44 +21,67 @@ fn example() -> String {
     doc[start..end].to_string()
 }
 
-/// Every `"key": number` and `"key": [number` of the example: (key, the number as printed).
-fn quoted_numbers(text: &str) -> Vec<(String, String)> {
-    let mut out = Vec::new();
-    let mut rest = text;
-    while let Some(q) = rest.find("\": ") {
-        let key_start = rest[..q].rfind('"').map_or(0, |k| k + 1);
-        let key = rest[key_start..q].to_string();
-        let value = rest[q + 3..].trim_start_matches('[');
-        let n: String = value
-            .chars()
-            .take_while(|c| c.is_ascii_digit() || *c == '.' || *c == '-')
-            .collect();
-        if !n.is_empty() {
-            out.push((key, n));
-        }
-        rest = &rest[q + 3..];
-    }
-    out
+/// Where the example is: a frame per open object (its current key) or list (its position).
+enum Frame {
+    Object(Option<String>),
+    List(usize),
 }
 
-/// The run's values of every field named `key` anywhere in `v` (an array's first element
-/// for an array of numbers).
-fn fields<'a>(v: &'a Value, key: &str, out: &mut Vec<&'a Value>) {
-    match v {
-        Value::Object(m) => {
-            for (k, x) in m {
-                if k == key {
-                    out.push(match x {
-                        Value::Array(a) if a.first().is_some_and(Value::is_number) => &a[0],
-                        _ => x,
-                    });
-                }
-                fields(x, key, out);
+/// The JSON pointer of the value at `stack` ("/grids/0/mean").
+fn pointer(stack: &[Frame]) -> String {
+    stack
+        .iter()
+        .map(|f| match f {
+            Frame::Object(Some(k)) => format!("/{k}"),
+            Frame::Object(None) => "/?".to_string(),
+            Frame::List(k) => format!("/{k}"),
+        })
+        .collect()
+}
+
+/// Every number the example quotes, with its place: (JSON pointer, the number as printed) —
+/// `"mean": 370.04` in the first grid is ("/grids/0/mean", "370.04"), an array's elements
+/// by position (`"values": [340.38, …]` is "/grids/0/values/0").
+fn quoted_numbers(text: &str) -> Vec<(String, String)> {
+    let chars: Vec<char> = text.chars().collect();
+    let mut out = Vec::new();
+    let mut stack: Vec<Frame> = Vec::new();
+    let mut i = 0;
+    while i < chars.len() {
+        match chars[i] {
+            '{' => stack.push(Frame::Object(None)),
+            '[' => stack.push(Frame::List(0)),
+            '}' | ']' => {
+                stack.pop();
             }
+            ',' => match stack.last_mut() {
+                Some(Frame::List(k)) => *k += 1,
+                Some(Frame::Object(key)) => *key = None,
+                None => {}
+            },
+            '"' => {
+                let end = i + 1 + chars[i + 1..].iter().position(|&c| c == '"').unwrap();
+                let s: String = chars[i + 1..end].iter().collect();
+                let next = chars[end + 1..].iter().find(|c| !c.is_whitespace());
+                if let (Some(':'), Some(Frame::Object(key))) = (next, stack.last_mut()) {
+                    *key = Some(s);
+                }
+                i = end;
+            }
+            c if c.is_ascii_digit() || c == '-' => {
+                let n: String = chars[i..]
+                    .iter()
+                    .take_while(|c| c.is_ascii_digit() || **c == '.' || **c == '-')
+                    .collect();
+                i += n.chars().count();
+                out.push((pointer(&stack), n));
+                continue;
+            }
+            _ => {}
         }
-        Value::Array(a) => a.iter().for_each(|x| fields(x, key, out)),
-        _ => {}
+        i += 1;
     }
+    out
 }
 
 #[test]
@@ -86,18 +110,16 @@ fn the_calc_json_example_is_the_office_run() {
     assert_eq!(top, keys, "the example's top-level keys (sorted)");
     let quoted = quoted_numbers(&text);
     assert!(quoted.len() >= 30, "{quoted:?}");
-    for (key, n) in &quoted {
+    // Each number against the run's value of that field at that place (not any field of
+    // the same name: "mean" of the first grid against the first grid's mean).
+    for (at, n) in &quoted {
         let decimals = n.split_once('.').map_or(0, |(_, d)| d.len());
-        let mut found = Vec::new();
-        fields(&run, key, &mut found);
-        let printed: Vec<String> = found
-            .iter()
-            .filter_map(|v| v.as_f64())
-            .map(|x| format!("{x:.decimals$}"))
-            .collect();
-        assert!(
-            printed.contains(n),
-            "docs/cli.md quotes \"{key}\": {n}; the run's {key} values: {printed:?}"
+        let value = run.pointer(at).and_then(Value::as_f64);
+        let printed = value.map(|x| format!("{x:.decimals$}"));
+        assert_eq!(
+            printed.as_deref(),
+            Some(n.as_str()),
+            "docs/cli.md quotes {n} at {at}; the run has {value:?} there"
         );
     }
 }

@@ -60,7 +60,12 @@ fn example_summary_json_and_files() {
     }
     assert_eq!(j["points"][0]["name"], "back of the room");
     // A whole year is flagged as one (the flag is new: only `hours` and a warning said so).
-    assert_eq!(j["partial_year"], serde_json::Value::Bool(false), "{}", j["weather"]);
+    assert_eq!(
+        j["partial_year"],
+        serde_json::Value::Bool(false),
+        "{}",
+        j["weather"]
+    );
     // results.json is the same document.
     let doc = std::fs::read(out.join("results.json")).unwrap();
     assert_eq!(doc, std::fs::read(&json_path).unwrap());

@@ -129,7 +129,7 @@ fn ase_mark(kept: &[f64], o: &illum::annual::Options) -> (String, String) {
             kept.len()
         ),
     };
-    let note = format!("black dashed line: {limit} h, the ASE limit; {dots}");
+    let note = format!("black dashes on a white line: {limit} h, the ASE limit; {dots}");
     (format!("{limit} h"), note)
 }
 
@@ -153,6 +153,16 @@ fn base_names(scene: &Scene) -> Vec<String> {
             base
         })
         .collect()
+}
+
+/// [`crate::cmd::calc::files::renamed_warning`] for `illum annual --out`'s grids and points.
+pub fn renamed_sensors(scene: &Scene) -> Option<String> {
+    let grids = scene.grids.iter().map(|g| ("grid", g.name.as_str()));
+    let points = scene.points.iter().map(|p| ("point", p.name.as_str()));
+    let names: Vec<(&str, &str)> = grids.chain(points).collect();
+    crate::cmd::calc::files::renamed_warning(&names, &base_names(scene), &|b| {
+        format!("{b}_annual.csv")
+    })
 }
 
 /// Whether `name` is a file an `--out` set of `illum annual` writes for a grid or point:

@@ -71,7 +71,7 @@ pub fn run(a: &AnnualArgs) -> CliResult {
         }
         output::check_output_file(Path::new(f), a.force, &inputs)?;
     }
-    // The warning about an earlier run's files in `--out`, also kept in the results.
+    // The warning about files in `--out` this run does not write, also kept in the results.
     let mut stale_warning = None;
     if let Some(dir) = &a.out {
         output::check_output_dir(dir, &inputs)?;
@@ -86,6 +86,11 @@ pub fn run(a: &AnnualArgs) -> CliResult {
                 stderr_line!("illum: warning: {}", illum::io::printable(w));
             }
         }
+    }
+    // Grids whose files are not named after them (a fallback or a suffix): which is which.
+    let renamed = a.out.as_ref().and_then(|_| files::renamed_sensors(&scene));
+    if let Some(w) = &renamed {
+        stderr_line!("illum: warning: {}", illum::io::printable(w));
     }
     let options = scene.annual.unwrap_or_default();
     let bar = Bar::new(a.quiet);
@@ -123,6 +128,7 @@ pub fn run(a: &AnnualArgs) -> CliResult {
     bar.finish();
     let (prepared, mut results, matrices) = computed?;
     results.warnings.extend(stale_warning);
+    results.warnings.extend(renamed);
     let json_text =
         serde_json::to_string(&results).map_err(|e| CliError::input(e.to_string()))? + "\n";
     if a.json.as_deref() != Some("-") {

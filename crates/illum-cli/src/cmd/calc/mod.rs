@@ -73,7 +73,7 @@ pub fn run(a: &CalcArgs) -> CliResult {
         }
         output::check_output_file(Path::new(f), a.force, &inputs)?;
     }
-    // The warning about an earlier run's files in `--out`, also kept in the results.
+    // The warning about files in `--out` this run does not write, also kept in the results.
     let mut stale_warning = None;
     if let Some(dir) = &a.out {
         output::check_output_dir(dir, &inputs)?;
@@ -89,6 +89,14 @@ pub fn run(a: &CalcArgs) -> CliResult {
             }
         }
     }
+    // Grids whose files are not named after them (a fallback or a suffix): which is which.
+    let renamed = a
+        .out
+        .as_ref()
+        .and_then(|_| files::renamed_grids(&scene, scene.interreflection()));
+    if let Some(w) = &renamed {
+        stderr_line!("illum: warning: {}", illum::io::printable(w));
+    }
     let bar = progress::Bar::new(a.quiet);
     let options = Options::default();
     let computed = calc::prepare_with(&scene, &options, &bar).and_then(|prepared| {
@@ -97,6 +105,7 @@ pub fn run(a: &CalcArgs) -> CliResult {
     bar.finish();
     let (prepared, mut results) = computed.map_err(calc_error)?;
     results.warnings.extend(stale_warning);
+    results.warnings.extend(renamed);
     // The document is formatted only when something writes it (formatting a large grid's
     // values is a noticeable part of a run).
     // `--json FILE` alone: the same bytes, the values formatted in parallel (`json`).

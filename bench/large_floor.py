@@ -6,6 +6,7 @@ examples with (issue 21).
         [--solver auto|full|hierarchical]
     python3 bench/large_floor.py --measure [--areas 125,500,2000] [--solver S] [--illum EXE]
     python3 bench/large_floor.py --office N [--solver S]
+    python3 bench/large_floor.py --compare BASE.json NEW.json
 
 Writes DIR/large_floor.toml and DIR/desk_pair.obj (default DIR: target/large_floor, ignored
 by git). At the default --area 2000: a 50 x 40 m floor (the aspect 5:4 kept for other areas),
@@ -26,6 +27,8 @@ the release build by default) and prints per run the patches, receivers, wall an
 and the exponent of the CPU time's growth with the area between consecutive runs (the
 surfaces grow with the area). --office N writes DIR/office_N.toml: examples/office.toml
 with its work plane as an N x N grid over the whole room (for the issue's 1000 x 1000).
+--compare prints how two `illum calc --json FILE` documents of one scene differ: the direct
+values bit for bit, the indirect values' relative differences (mean, p99, worst) and bias.
 """
 import argparse
 import json
@@ -196,6 +199,31 @@ def measure(a):
         prev = (area, cpu)
 
 
+def compare(base_path, new_path):
+    """Prints how the grids of the calc document `new_path` differ from `base_path`'s (the
+    same scene): whether the direct values are the same bits, and the indirect values'
+    relative differences |new - base| / base (mean, p99, worst; points where base is 0 are
+    left out) and the signed mean difference as a fraction of the mean indirect."""
+    with open(base_path) as f:
+        base = json.load(f)
+    with open(new_path) as f:
+        new = json.load(f)
+    for gb, gn in zip(base["grids"], new["grids"]):
+        same = gb["direct"] == gn["direct"]
+        ib, inew = gb.get("indirect") or [], gn.get("indirect") or []
+        rel = sorted(abs(n - b) / abs(b) for b, n in zip(ib, inew) if b != 0)
+        mean_b = sum(ib) / len(ib) if ib else float("nan")
+        bias = sum(n - b for b, n in zip(ib, inew)) / len(ib) / mean_b if ib else float("nan")
+        p99 = rel[min(len(rel) - 1, int(0.99 * len(rel)))] if rel else float("nan")
+        worst = rel[-1] if rel else float("nan")
+        mean = sum(rel) / len(rel) if rel else float("nan")
+        print(
+            f"{gb['name']}: {len(ib)} points, direct {'bit-identical' if same else 'DIFFERS'}; "
+            f"indirect relative difference mean {mean:.3e}, p99 {p99:.3e}, worst {worst:.3e}; "
+            f"bias {bias:+.3e} of the mean indirect ({mean_b:.4f} lx)"
+        )
+
+
 def main():
     ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
     ap.add_argument("--area", type=float, default=2000.0)
@@ -207,8 +235,11 @@ def main():
     ap.add_argument("--areas", default="125,500,2000")
     ap.add_argument("--illum", default=os.path.join(ROOT, "target", "release", "illum"))
     ap.add_argument("--office", type=int, default=0)
+    ap.add_argument("--compare", nargs=2, metavar=("BASE_JSON", "NEW_JSON"))
     a = ap.parse_args()
-    if a.measure:
+    if a.compare:
+        compare(*a.compare)
+    elif a.measure:
         measure(a)
     elif a.office:
         print(office(a.out, a.office, a.solver))

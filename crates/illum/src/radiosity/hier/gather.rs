@@ -177,8 +177,8 @@ fn far_of(tree: &Tree, patches: &[Patch], node: &Node) -> Far {
     let spread: Vec<usize> = tree.reps(node, REPS).collect();
     let len = spread.len();
     let take = RAYS.min(len);
-    for j in 0..take {
-        far.reps[j] = patches[spread[(2 * j + 1) * len / (2 * take)]].centroid();
+    for (j, r) in far.reps.iter_mut().enumerate().take(take) {
+        *r = patches[spread[(2 * j + 1) * len / (2 * take)]].centroid();
         far.reps_len += 1;
     }
     far

@@ -175,17 +175,28 @@ impl Geometry {
         if s.near.len() < n * n {
             s.near.resize(n * n, 0);
         }
-        // Each candidate written, and kept by moving on (no branch per pair).
-        let mut k = 0;
-        for i in 0..n {
+        // Polygon i's list at i n. The piece's box meets every shadow kept (the same
+        // comparisons as in `prepare_lines`): all of them, in order.
+        s.near_of.extend((0..n).map(|i| (i * n, i * n)));
+        for j in 1..n {
+            s.near[j - 1] = j;
+        }
+        s.near_of[0].1 = n.saturating_sub(1);
+        // Each pair of shadows once (the box test is symmetric), written into both lists and
+        // kept by moving on (no branch per pair); each list comes out ascending.
+        for i in 1..n {
             let (_, lo, hi, _) = s.polys[i];
-            let first = k;
-            for j in 1..n {
+            let mut ei = s.near_of[i].1;
+            for j in i + 1..n {
                 let (_, jlo, jhi, _) = s.polys[j];
-                s.near[k] = j;
-                k += usize::from((j != i) & boxes_meet(lo, hi, jlo, jhi));
+                let meet = usize::from(boxes_meet(lo, hi, jlo, jhi));
+                let ej = &mut s.near_of[j].1;
+                s.near[ei] = j;
+                s.near[*ej] = i;
+                ei += meet;
+                *ej += meet;
             }
-            s.near_of.push((first, k));
+            s.near_of[i].1 = ei;
         }
         Some(())
     }

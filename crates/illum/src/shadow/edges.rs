@@ -525,6 +525,46 @@ mod tests {
         assert!(seen.iter().all(|&k| k > 100), "{seen:?}");
     }
 
+    /// The near lists (each pair of shadows tested once) against their definition: per
+    /// polygon, the other shadows whose box meets its box, ascending; on random squares
+    /// about the piece, some apart, some overlapping, some touching it at a corner.
+    #[test]
+    fn near_lists_as_defined() {
+        let mut seed = 777u64;
+        let mut r = || {
+            seed = seed
+                .wrapping_mul(6_364_136_223_846_793_005)
+                .wrapping_add(1_442_695_040_888_963_407);
+            (seed >> 11) as f64 / (1u64 << 53) as f64
+        };
+        let geo = Geometry {
+            tol: 1e-9,
+            gap: 0.0,
+        };
+        let q = square(0.0, 0.0, 1.0);
+        let (mut pairs, mut met) = (0, 0);
+        for case in 0..200 {
+            let mut shadows: Vec<Vec<P2>> = (0..case % 17)
+                .map(|_| square(2.0 * r() - 0.8, 2.0 * r() - 0.8, 0.05 + 0.4 * r()))
+                .collect();
+            shadows.push(square(1.0, 1.0, 0.3));
+            let mut s = Scratch::default();
+            geo.prepare(&q, &shadows, &mut s).expect("edges long enough");
+            let n = s.polys.len();
+            for i in 0..n {
+                let (_, lo, hi, _) = s.polys[i];
+                let want: Vec<usize> = (1..n)
+                    .filter(|&j| j != i && boxes_meet(lo, hi, s.polys[j].1, s.polys[j].2))
+                    .collect();
+                let (a, b) = s.near_of[i];
+                assert_eq!(&s.near[a..b], want.as_slice(), "case {case}, polygon {i}");
+                pairs += n - 1;
+                met += want.len();
+            }
+        }
+        assert!(met > 500 && met < pairs, "{met} of {pairs} pairs meet");
+    }
+
     /// Two triangles sharing their diagonal (as a quad's do) cast the quad's shadow.
     #[test]
     fn shared_diagonal_is_inside() {

@@ -549,7 +549,8 @@ mod tests {
                 .collect();
             shadows.push(square(1.0, 1.0, 0.3));
             let mut s = Scratch::default();
-            geo.prepare(&q, &shadows, &mut s).expect("edges long enough");
+            geo.prepare(&q, &shadows, &mut s)
+                .expect("edges long enough");
             let n = s.polys.len();
             for i in 0..n {
                 let (_, lo, hi, _) = s.polys[i];

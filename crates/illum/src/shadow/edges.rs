@@ -175,17 +175,28 @@ impl Geometry {
         if s.near.len() < n * n {
             s.near.resize(n * n, 0);
         }
-        // Each candidate written, and kept by moving on (no branch per pair).
-        let mut k = 0;
-        for i in 0..n {
+        // Polygon i's list at i n. The piece's box meets every shadow kept (the same
+        // comparisons as in `prepare_lines`): all of them, in order.
+        s.near_of.extend((0..n).map(|i| (i * n, i * n)));
+        for j in 1..n {
+            s.near[j - 1] = j;
+        }
+        s.near_of[0].1 = n.saturating_sub(1);
+        // Each pair of shadows once (the box test is symmetric), written into both lists and
+        // kept by moving on (no branch per pair); each list comes out ascending.
+        for i in 1..n {
             let (_, lo, hi, _) = s.polys[i];
-            let first = k;
-            for j in 1..n {
+            let mut ei = s.near_of[i].1;
+            for j in i + 1..n {
                 let (_, jlo, jhi, _) = s.polys[j];
-                s.near[k] = j;
-                k += usize::from((j != i) & boxes_meet(lo, hi, jlo, jhi));
+                let meet = usize::from(boxes_meet(lo, hi, jlo, jhi));
+                let ej = &mut s.near_of[j].1;
+                s.near[ei] = j;
+                s.near[*ej] = i;
+                ei += meet;
+                *ej += meet;
             }
-            s.near_of.push((first, k));
+            s.near_of[i].1 = ei;
         }
         Some(())
     }
@@ -512,6 +523,47 @@ mod tests {
             }
         }
         assert!(seen.iter().all(|&k| k > 100), "{seen:?}");
+    }
+
+    /// The near lists (each pair of shadows tested once) against their definition: per
+    /// polygon, the other shadows whose box meets its box, ascending; on random squares
+    /// about the piece, some apart, some overlapping, some touching it at a corner.
+    #[test]
+    fn near_lists_as_defined() {
+        let mut seed = 777u64;
+        let mut r = || {
+            seed = seed
+                .wrapping_mul(6_364_136_223_846_793_005)
+                .wrapping_add(1_442_695_040_888_963_407);
+            (seed >> 11) as f64 / (1u64 << 53) as f64
+        };
+        let geo = Geometry {
+            tol: 1e-9,
+            gap: 0.0,
+        };
+        let q = square(0.0, 0.0, 1.0);
+        let (mut pairs, mut met) = (0, 0);
+        for case in 0..200 {
+            let mut shadows: Vec<Vec<P2>> = (0..case % 17)
+                .map(|_| square(2.0 * r() - 0.8, 2.0 * r() - 0.8, 0.05 + 0.4 * r()))
+                .collect();
+            shadows.push(square(1.0, 1.0, 0.3));
+            let mut s = Scratch::default();
+            geo.prepare(&q, &shadows, &mut s)
+                .expect("edges long enough");
+            let n = s.polys.len();
+            for i in 0..n {
+                let (_, lo, hi, _) = s.polys[i];
+                let want: Vec<usize> = (1..n)
+                    .filter(|&j| j != i && boxes_meet(lo, hi, s.polys[j].1, s.polys[j].2))
+                    .collect();
+                let (a, b) = s.near_of[i];
+                assert_eq!(&s.near[a..b], want.as_slice(), "case {case}, polygon {i}");
+                pairs += n - 1;
+                met += want.len();
+            }
+        }
+        assert!(met > 500 && met < pairs, "{met} of {pairs} pairs meet");
     }
 
     /// Two triangles sharing their diagonal (as a quad's do) cast the quad's shadow.

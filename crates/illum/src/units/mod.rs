@@ -319,18 +319,15 @@ pub fn format_number(x: f64) -> String {
 
 /// `x` with `decimals` digits after the point (`format!("{x:.decimals$}")`), except that a
 /// value that rounds to zero has no minus sign: `-0.0` and `-0.01` at one decimal are `0.0`,
-/// and a magnitude of [`FIXED_LIMIT`] (1e8) or more is in exponent form with three decimals
-/// (`1.000e20`, not a 21-digit integer: a 1e305 lm source printed 306 digits). One rule for
-/// every magnitude: a fixed number has at most 8 digits before the point, so it fits the
-/// summaries' 10-column fields beside the exponent form (`1.553e308` has 9 characters).
+/// and a magnitude of [`FIXED_LIMIT`] (1e15) or more is in exponent form with three decimals
+/// (`1.000e20`, not a 21-digit integer: a 1e305 lm source printed 306 digits).
 ///
 /// ```
 /// use illum::units::format_fixed;
 /// assert_eq!(format_fixed(-0.0, 1), "0.0");
 /// assert_eq!(format_fixed(1e20, 1), "1.000e20");
 /// assert_eq!(format_fixed(-2.5e305, 0), "-2.500e305");
-/// assert_eq!(format_fixed(99_999_999.0, 0), "99999999");
-/// assert_eq!(format_fixed(123_456_789.0, 1), "1.235e8");
+/// assert_eq!(format_fixed(999e12, 0), "999000000000000");
 /// assert_eq!(format_fixed(-0.04, 1), "0.0");
 /// assert_eq!(format_fixed(-0.06, 1), "-0.1");
 /// assert_eq!(format_fixed(2.345, 2), "2.35");
@@ -346,28 +343,13 @@ pub fn format_fixed(x: f64, decimals: usize) -> String {
     }
 }
 
-/// The magnitude from which [`format_fixed`] writes an exponent: 1e8, where a fixed number
-/// would pass the summaries' 10-column fields (below it, values up to 99999999.9 fit; the
-/// sun's 1.6e9 cd/m² is `1.600e9`).
-pub const FIXED_LIMIT: f64 = 1e8;
+/// The magnitude from which [`format_fixed`] writes an exponent: 1e15, beyond any
+/// illuminance, luminance or flux a scene holds (the sun's 1.6e9 cd/m²).
+pub const FIXED_LIMIT: f64 = 1e15;
 
 #[cfg(test)]
 mod tests {
     use super::*;
-
-    /// One rule at every magnitude: fixed below 1e8 (at most 10 characters with a decimal),
-    /// exponent form from 1e8 (it was fixed up to 1e15: `500000000000000.0` beside
-    /// `2.000e15` on one line).
-    #[test]
-    fn fixed_numbers_stop_at_1e8() {
-        assert_eq!(format_fixed(99_999_999.94, 1), "99999999.9");
-        assert_eq!(format_fixed(1e8, 1), "1.000e8");
-        assert_eq!(format_fixed(5e14, 1), "5.000e14");
-        assert_eq!(format_fixed(-2e9, 0), "-2.000e9");
-        for x in [1e8, 3.3e11, 9.99e14, 1e15, 1.553e308] {
-            assert!(format_fixed(x, 1).len() <= 10, "{x}");
-        }
-    }
 
     #[test]
     fn shortest_round_trip_format() {

@@ -373,13 +373,13 @@ pub fn stale_warning(dir: &Path, stale: &Stale) -> Option<String> {
         list.push_str(sep);
         list.push_str(m);
     }
-    let (stay, were) = if n == 1 {
-        ("stays", "it was")
+    let (stay, were, them) = if n == 1 {
+        ("stays", "it was", "it")
     } else {
-        ("stay", "they were")
+        ("stay", "they were", "them")
     };
     Some(format!(
-        "{}: {} in it not written by this run, named like an --out set's, {stay} as {were}: {list}; remove them, or write into an empty directory, so as not to mix them up with this run's",
+        "{}: {} in it not written by this run, named like an --out set's, {stay} as {were}: {list}; remove {them}, or write into an empty directory, so as not to mix them up with this run's",
         dir.display(),
         illum::units::count(n, "file", "files"),
     ))

@@ -206,61 +206,29 @@ fn differ(c: f64, g: f64) -> bool {
     (g - c).abs() > PATCH_RULES_TOLERANCE * c.max(g)
 }
 
-/// Where a patch's direct light is taken ([`rule_points`]) and how ([`patch_direct`]).
+/// Where a patch's direct light is taken ([`rule_points`]).
 #[derive(Clone, Debug, PartialEq)]
 pub(super) struct RulePoints {
-    /// The points (m) of the sun nodes' rays, and of the sky and ground quadrature unless
-    /// `scaled`, each of weight 1/len.
+    /// The points (m) of the sun nodes' rays and of the sky and ground quadrature, each of
+    /// weight 1/len.
     pub points: Vec<DVec3>,
-    /// The adaptive rule on a refined patch with panes: the sky's and the ground's
-    /// quadrature at the centroid only, scaled to the Gauss points' mean
-    /// ([`Scaled`]).
-    pub scaled: Option<Scaled>,
-}
-
-/// The centroid's sky and ground coefficients scaled by the Gauss points' mean view of the
-/// panes over the centroid's ([`panes_view`]; sky and ground apart): the Gauss rule's
-/// magnitude with the centroid's distribution over the sky's directions.
-#[derive(Clone, Copy, Debug, PartialEq)]
-pub(super) struct Scaled {
-    /// The centroid, m.
-    pub centroid: DVec3,
-    /// The sky coefficients' factor.
-    pub sky: f64,
-    /// The ground coefficient's factor.
-    pub ground: f64,
 }
 
 /// The adaptive rule with panes: `None` (the centroid) where the panes' view at the centroid
-/// and the Gauss points' mean do not [`differ`]; else the Gauss points with the factors of
-/// [`Scaled`], or without them (`scaled` `None`: the Gauss points' own quadrature) where the
-/// centroid sees none of a part (sky or ground) that some Gauss point sees.
+/// and the Gauss points' mean do not [`differ`]; else the Gauss points (their own
+/// quadrature of the sky, the ground and the sun nodes).
 fn panes_rule(panes: &crate::glazing::Panes, v: &[DVec3; 3], n: DVec3) -> Option<RulePoints> {
     let c = patch_points(v, 1)[0];
     let points = patch_points(v, 3);
     let (sc, gc) = panes_view(panes, c, n);
-    let (mut sg, mut gg) = (0.0, 0.0);
-    for &x in &points {
-        let (s, g) = panes_view(panes, x, n);
-        sg += s / 3.0;
-        gg += g / 3.0;
-    }
-    if !differ(sc + gc, sg + gg) {
-        return None;
-    }
-    let ratio = |m: f64, c: f64| match (c > 0.0, m > 0.0) {
-        (true, _) => Some(m / c),
-        (false, false) => Some(1.0),
-        (false, true) => None,
-    };
-    let scaled = ratio(sg, sc)
-        .zip(ratio(gg, gc))
-        .map(|(sky, ground)| Scaled {
-            centroid: c,
-            sky,
-            ground,
-        });
-    Some(RulePoints { points, scaled })
+    let mean: f64 = points
+        .iter()
+        .map(|&x| {
+            let (s, g) = panes_view(panes, x, n);
+            (s + g) / 3.0
+        })
+        .sum();
+    differ(sc + gc, mean).then_some(RulePoints { points })
 }
 
 /// Whether the adaptive rule takes the Gauss points on the patch of vertices `v` (normal
@@ -295,7 +263,6 @@ pub(super) fn rule_points(
 ) -> RulePoints {
     let at = |points| RulePoints {
         points: patch_points(v, points),
-        scaled: None,
     };
     match (rule, occ) {
         (PatchPoints::Centroid, _) | (PatchPoints::Adaptive, None) => at(1),
@@ -310,8 +277,7 @@ pub(super) fn rule_points(
 
 /// A patch's direct coefficients at `at` ([`rule_points`]): the mean over its points of the
 /// interreflected sky grid's (`row[..ki]`), the ground's (`row[ki]`) and the sun nodes'
-/// (`sun_row`, one per direction of `sun`) of a receiver of normal `n` there; with
-/// `at.scaled`, the sky's and the ground's at the centroid times its factors.
+/// (`sun_row`, one per direction of `sun`) of a receiver of normal `n` there.
 #[allow(clippy::too_many_arguments)]
 pub(super) fn patch_direct(
     occ: Option<&Occluders>,
@@ -324,21 +290,12 @@ pub(super) fn patch_direct(
     sun_row: &mut [f64],
 ) -> Result<(), Fragmented> {
     let ki = grid.len();
-    let sky_at = match &at.scaled {
-        Some(s) => std::slice::from_ref(&s.centroid),
-        None => &at.points[..],
-    };
-    for &x in sky_at {
+    for &x in &at.points {
         row[ki] += sky_and_ground(occ, grid, x, n, max_pieces, &mut row[..ki])?;
     }
     let w = 1.0 / at.points.len() as f64;
-    match &at.scaled {
-        Some(s) => {
-            row[..ki].iter_mut().for_each(|r| *r *= s.sky);
-            row[ki] *= s.ground;
-        }
-        None if sky_at.len() > 1 => row[..=ki].iter_mut().for_each(|r| *r *= w),
-        None => {}
+    if at.points.len() > 1 {
+        row[..=ki].iter_mut().for_each(|r| *r *= w);
     }
     let mut at_point = vec![0.0; sun.len()];
     for &x in &at.points {
@@ -670,16 +627,13 @@ mod tests {
         assert_eq!(wall, (0.0, 0.0));
     }
 
-    /// The adaptive rule's scaled centroid on a floor patch by the window of
-    /// [`glazed_room`] (y 0.05 … 0.9 m): the patch is refined (the panes' view varies over
-    /// it), and the scaled coefficients' response to a uniform sky (their sum, panes' τ
-    /// included) is nearer the Gauss points' own quadrature's than the centroid's alone is
-    /// (measured: the centroid +6.2 %, the scaled centroid −5.0 %: the factor, from the
-    /// views without τ, 0.894, is the τ-weighted views' 0.941 too low where the Gauss
-    /// point by the wall sees the pane at grazing incidence); a patch at the back keeps
-    /// the centroid.
+    /// The adaptive rule on a floor patch by the window of [`glazed_room`] (y 0.05 … 0.9 m):
+    /// the patch is refined (the panes' view varies over it) and takes the Gauss rule's
+    /// points, so its direct coefficients are the Gauss rule's, bit for bit, and differ from
+    /// the centroid's by more than 1 % on a uniform sky; a patch at the back keeps the
+    /// centroid.
     #[test]
-    fn the_scaled_centroid_is_the_gauss_rules_magnitude() {
+    fn the_adaptive_rule_refines_by_the_window_only() {
         let occ = glazed_room();
         let grid = SkyGrid::new(10);
         let v = [
@@ -700,17 +654,18 @@ mod tests {
                 &mut [],
             )
             .unwrap();
-            (row[..grid.len()].iter().sum::<f64>(), row[grid.len()])
+            row
         };
         let at = rule_points(Some(&occ), &v, DVec3::Z, PatchPoints::Adaptive, 20_000);
-        assert!(at.scaled.is_some(), "{at:?}");
         let gauss = rule_points(Some(&occ), &v, DVec3::Z, PatchPoints::Gauss, 20_000);
         let centroid = rule_points(Some(&occ), &v, DVec3::Z, PatchPoints::Centroid, 20_000);
-        let ((s, _), (sg, _), (sc, _)) = (direct(&at), direct(&gauss), direct(&centroid));
-        let (e, ec) = ((s - sg).abs(), (sc - sg).abs());
+        assert_eq!(at, gauss);
+        let (s, sc) = (direct(&at), direct(&centroid));
+        assert_eq!(s, direct(&gauss));
+        let (sum, sum_c) = (s.iter().sum::<f64>(), sc.iter().sum::<f64>());
         assert!(
-            e < ec && ec > 1e-2 * sg,
-            "scaled {s}, centroid {sc}, Gauss {sg}"
+            (sum - sum_c).abs() > 1e-2 * sum,
+            "adaptive {sum}, centroid {sum_c}"
         );
         let back = [
             DVec3::new(1.0, 5.0, 0.0),

@@ -93,9 +93,8 @@ pub enum PatchPoints {
     /// exactly past the room. Where the centroid's value and the Gauss points' mean differ
     /// by more than 1 % of the larger, the patch's direct light varies faster than linearly
     /// over it (a patch next to an opening, or large against its distance to one) and the
-    /// Gauss points are taken: with panes, the sun nodes' rays from them and the sky and
-    /// ground as the centroid's quadrature scaled by the Gauss points' mean view of the
-    /// panes over the centroid's; without, their own quadrature (docs/scene.md;
+    /// Gauss points are taken, with their own quadrature of the sky, the ground and the
+    /// sun nodes (docs/scene.md;
     /// docs/benchmarks.md, the annual accuracy lines: the cost and the accuracy measured).
     Adaptive,
 }

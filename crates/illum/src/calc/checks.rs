@@ -352,6 +352,18 @@ pub(super) fn dark_grid_warning(
     if s.max != 0.0 || scene.lights.is_empty() {
         return None;
     }
+    let planar = matches!(
+        scene.grid_kinds.get(k),
+        None | Some(crate::illuminance::ReceiverKind::Planar)
+    );
+    if !planar {
+        // A cylindrical or other kind: its value does not follow edge1 × edge2, so no hint
+        // about the normal (a light on a cylinder's axis gives 0 whichever way it faces).
+        return Some(format!(
+            "grid '{}': every value is 0: no light reaches its points from the sides this kind of receiver measures",
+            g.name
+        ));
+    }
     let n = g.normal();
     let back: f64 = (0..3)
         .flat_map(|j| (0..3).map(move |i| (i as f64 / 2.0, j as f64 / 2.0)))

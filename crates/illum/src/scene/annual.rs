@@ -89,8 +89,8 @@ pub const ANNUAL_KEYS: [SceneKey; 15] = [
     SceneKey::new(
         "patch_direct_points",
         "",
-        "1",
-        "points per interreflection patch for its direct light: 1 (the centroid), 3 (Gauss points, exact for a quadratic variation; more CPU) or \"adaptive\" (the Gauss points where the patch's view of the outside varies faster than linearly)",
+        "\"adaptive\"",
+        "points per interreflection patch for its direct light: \"adaptive\" (the default: the centroid, and on the patches whose view of the windows' panes varies faster than linearly the Gauss points; see below), 1 (the centroid everywhere), 3 (Gauss points everywhere, exact for a quadratic variation; more CPU)",
     ),
 ];
 

@@ -61,7 +61,11 @@ pub fn observers(t: &mut String, observers: &[ObserverResult]) {
             o.luminaires.len()
         );
         if !o.warnings.is_empty() {
-            let _ = write!(t, "   ({} warnings in the JSON)", o.warnings.len());
+            let _ = write!(
+                t,
+                "   ({} in the JSON)",
+                illum::units::count(o.warnings.len(), "warning", "warnings")
+            );
         }
         t.push('\n');
     }

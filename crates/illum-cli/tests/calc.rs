@@ -218,7 +218,7 @@ fn a_point_value_that_overflows_is_an_error_not_null() {
     let o = illum(&["calc", s.to_str().unwrap(), "--json", "-"]);
     assert_eq!(o.status.code(), Some(1), "{}", stdout(&o));
     assert!(
-        stderr(&o).contains("point 'p': the value is not finite"),
+        stderr(&o).contains("two.toml: point 'p': its value is not finite (inf): "),
         "{}",
         stderr(&o)
     );
@@ -699,6 +699,61 @@ tau = 0.7
     assert_eq!(marked, excluded);
 }
 
+/// A figure of 10⁸ or more is in exponent form with the digits its fixed form has, and so
+/// is every figure shown with it (docs/cli.md, "Numbers"): a 2e9 cd lamp in a white room
+/// printed `312755813.7 (direct) + 56653878.1 (indirect)` and a luminance column of 11
+/// characters under a 10-character heading.
+#[test]
+fn figures_from_1e8_are_exponents_with_their_digits_and_columns_fit() {
+    let d = tmpdir("numbers");
+    let scene = d.join("bright.toml");
+    std::fs::write(
+        &scene,
+        "[[light]]\ntype = \"point\"\nposition = [2, 2, 2.5]\nintensity_cd = 5e8\n\n[[room]]\nfloor = [[0, 0], [4, 0], [4, 4], [0, 4]]\nheight = 3\nreflectance = { floor = 0.8, walls = 0.8, ceiling = 0.8 }\nworkplane = { name = \"workplane\", height = 0.8, spacing = 1.0 }\n\n[[point]]\nposition = [1, 1, 0.8]\n\n[calc]\ninterreflection = true\nmax_patch_area = 2.0\n",
+    )
+    .unwrap();
+    let o = illum(&["calc", scene.to_str().unwrap(), "--quiet"]);
+    let t = stdout(&o);
+    assert!(o.status.success(), "{}", stderr(&o));
+    // No fixed figure of 9 or more digits before the point (a 10⁸ lx one).
+    let long = |w: &str| {
+        w.split('.').next().unwrap().len() >= 9
+            && w.bytes().all(|b| b.is_ascii_digit() || b == b'.')
+    };
+    assert!(!t.split_whitespace().any(long), "{t}");
+    let parts: Vec<&str> = t
+        .lines()
+        .find(|l| l.contains("(direct) +"))
+        .expect("parts")
+        .split_whitespace()
+        .collect();
+    for part in ["(direct)", "(indirect)"] {
+        let k = parts.iter().position(|w| *w == part).unwrap();
+        assert!(
+            parts[k - 1].contains('e'),
+            "both in exponent form: {parts:?}"
+        );
+    }
+    let mut rows = t.lines().skip_while(|l| !l.starts_with("surface "));
+    let head = rows.next().expect("the surface table").chars().count();
+    for row in rows {
+        assert_eq!(
+            row.chars().count(),
+            head,
+            "a column wider than its heading:\n{t}"
+        );
+    }
+    // The exponent form keeps the digits: Eavg to 0.1 lx as in the JSON.
+    let j = json(&illum(&["calc", scene.to_str().unwrap(), "--json", "-"]));
+    let mean = j["grids"][0]["mean"].as_f64().unwrap();
+    let row = t.lines().find(|l| l.starts_with("workplane")).expect("row");
+    let shown: f64 = row.split_whitespace().nth(2).unwrap().parse().unwrap();
+    assert!(
+        mean > 1e8 && (shown - mean).abs() <= 0.05 + 1e-9 * mean,
+        "{shown} vs {mean}"
+    );
+}
+
 /// Huge finite values print in exponent form, not as long integers (a 1e25 cd point light
 /// 1 m above its receiver gave "10000000000000000905969664.0"); a scene without lights says
 /// "of 0.0 lm emitted", not "-0.0 lm".
@@ -715,7 +770,7 @@ fn huge_values_print_as_exponents_and_no_flux_has_no_minus_sign() {
     let t = stdout(&o);
     assert!(o.status.success(), "{}", stderr(&o));
     let row = t.lines().find(|l| l.starts_with("point 1")).expect("row");
-    assert!(row.ends_with(" 1.000e25"), "{t}");
+    assert!(row.ends_with(" 1.00000000000000e25"), "{t}");
     let dark = d.join("dark.toml");
     std::fs::write(
         &dark,

@@ -46,13 +46,16 @@ pub fn nice_range(lo: f64, hi: f64, target: usize) -> (f64, f64) {
     (a, b)
 }
 
-/// A tick label: no trailing zeros, scientific for very large or small magnitudes.
+/// A tick label: no trailing zeros, scientific for very small magnitudes and from
+/// [`illum::units::FIXED_LIMIT`] (1e8) up, where the summaries and titles switch too
+/// (docs/cli.md, "Numbers"): a plan titled `Eavg 20000000 lx` labels its isolines
+/// `20000000`, not `2e7`.
 pub fn label(v: f64, step: f64) -> String {
     if v == 0.0 {
         return "0".into();
     }
     let a = v.abs();
-    if !(1e-3..1e6).contains(&a) {
+    if !(1e-3..illum::units::FIXED_LIMIT).contains(&a) {
         let s = format!("{v:.2e}");
         return s.replace(".00e", "e").replace("0e", "e");
     }
@@ -86,6 +89,7 @@ mod tests {
         assert_eq!(nice_range(3.0, 97.0, 5), (0.0, 100.0));
         assert_eq!(label(0.25, 0.05), "0.25");
         assert_eq!(label(500.0, 50.0), "500");
-        assert_eq!(label(2.5e7, 1e7), "2.5e7");
+        assert_eq!(label(2.5e7, 1e7), "25000000");
+        assert_eq!(label(2.5e8, 1e8), "2.5e8");
     }
 }

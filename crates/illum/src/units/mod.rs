@@ -318,38 +318,101 @@ pub fn format_number(x: f64) -> String {
 }
 
 /// `x` with `decimals` digits after the point (`format!("{x:.decimals$}")`), except that a
-/// value that rounds to zero has no minus sign: `-0.0` and `-0.01` at one decimal are `0.0`,
-/// and a magnitude of [`FIXED_LIMIT`] (1e15) or more is in exponent form with three decimals
-/// (`1.000e20`, not a 21-digit integer: a 1e305 lm source printed 306 digits).
+/// value that rounds to zero has no minus sign (`-0.0` and `-0.01` at one decimal are `0.0`),
+/// and a magnitude of [`FIXED_LIMIT`] (1e8) or more is in exponent form with the digits the
+/// fixed form would show: its significant digits, at most [`MAX_DIGITS`] (15, what an `f64`
+/// holds exactly). Only the form changes: `123453655.0` lm is `1.234536550e8` lm, and a 1e305
+/// lm source does not print 306 digits.
 ///
 /// ```
 /// use illum::units::format_fixed;
 /// assert_eq!(format_fixed(-0.0, 1), "0.0");
-/// assert_eq!(format_fixed(1e20, 1), "1.000e20");
-/// assert_eq!(format_fixed(-2.5e305, 0), "-2.500e305");
-/// assert_eq!(format_fixed(999e12, 0), "999000000000000");
+/// assert_eq!(format_fixed(99_999_999.94, 1), "99999999.9");
+/// assert_eq!(format_fixed(123_453_655.0, 1), "1.234536550e8");
+/// assert_eq!(format_fixed(370_035_977.4, 0), "3.70035977e8");
+/// assert_eq!(format_fixed(1e20, 1), "1.00000000000000e20");
+/// assert_eq!(format_fixed(-2.5e305, 0), "-2.50000000000000e305");
 /// assert_eq!(format_fixed(-0.04, 1), "0.0");
 /// assert_eq!(format_fixed(-0.06, 1), "-0.1");
 /// assert_eq!(format_fixed(2.345, 2), "2.35");
 /// ```
 pub fn format_fixed(x: f64, decimals: usize) -> String {
-    if x.is_finite() && x.abs() >= FIXED_LIMIT {
-        return format!("{x:.3e}");
-    }
+    format_fixed_like(x, decimals, x)
+}
+
+/// `x` as [`format_fixed`] writes it, but in the form that `largest` takes: the parts of a
+/// sum in the form of their total (`3.127558137e8 (direct) + 5.66538781e7 (indirect)`, not
+/// `… + 56653878.1`), a table's column in the form of its largest figure. In exponent form
+/// `x` keeps the digits down to the place its fixed form shows (`decimals` after the point),
+/// so no digit is lost and none is invented.
+///
+/// ```
+/// use illum::units::format_fixed_like;
+/// assert_eq!(format_fixed_like(56_653_878.14, 1, 3.1e8), "5.66538781e7");
+/// assert_eq!(format_fixed_like(0.04, 1, 3.1e8), "0");
+/// assert_eq!(format_fixed_like(56_653_878.14, 1, 9e7), "56653878.1");
+/// ```
+pub fn format_fixed_like(x: f64, decimals: usize, largest: f64) -> String {
     let s = format!("{x:.decimals$}");
+    let big = |v: f64| v.is_finite() && v.abs() >= FIXED_LIMIT;
+    if x.is_finite() && (big(s.parse().unwrap_or(x)) || big(largest)) {
+        return exponent_of(&s);
+    }
     match s.strip_prefix('-') {
         Some(rest) if rest.bytes().all(|b| b == b'0' || b == b'.') => rest.to_string(),
         _ => s,
     }
 }
 
-/// The magnitude from which [`format_fixed`] writes an exponent: 1e15, beyond any
-/// illuminance, luminance or flux a scene holds (the sun's 1.6e9 cd/m²).
-pub const FIXED_LIMIT: f64 = 1e15;
+/// A fixed-form figure `fixed` in exponent form with the same significant digits (at most
+/// [`MAX_DIGITS`]); `0` when it has none.
+fn exponent_of(fixed: &str) -> String {
+    let digits = fixed
+        .trim_start_matches(['-', '0', '.'])
+        .bytes()
+        .filter(u8::is_ascii_digit)
+        .count();
+    let Ok(v) = fixed.parse::<f64>() else {
+        return fixed.to_string();
+    };
+    if digits == 0 {
+        return "0".into();
+    }
+    let mantissa_decimals = digits.min(MAX_DIGITS) - 1;
+    format!("{v:.mantissa_decimals$e}")
+}
+
+/// The magnitude from which [`format_fixed`] writes an exponent: 1e8 (a fixed figure has at
+/// most 8 digits before the point).
+pub const FIXED_LIMIT: f64 = 1e8;
+
+/// The most significant digits [`format_fixed`] writes in exponent form: 15, the decimal
+/// digits an `f64` always holds exactly.
+pub const MAX_DIGITS: usize = 15;
 
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// The exponent form keeps the fixed form's digits (the 4-digit form of the reverted
+    /// rule printed 123453655.0 lm as 1.235e8), rounding included, and stops at 15.
+    #[test]
+    fn the_exponent_form_keeps_the_fixed_forms_digits() {
+        assert_eq!(format_fixed(99_999_999.96, 1), "1.000000000e8");
+        assert_eq!(format_fixed(1e8, 0), "1.00000000e8");
+        assert_eq!(format_fixed(4.5e14, 1), "4.50000000000000e14");
+        assert_eq!(format_fixed(1547558.153, 3), "1547558.153");
+        assert_eq!(format_fixed_like(-1.26, 1, -2e9), "-1.3e0");
+        assert_eq!(format_fixed(f64::INFINITY, 1), "inf");
+        assert_eq!(format_fixed_like(0.06, 1, 1e9), "1e-1");
+        for x in [1.234_567_891e8, 9.876_543_21e12, 4.4e9] {
+            for d in 0..3 {
+                let fixed: f64 = format!("{x:.d$}").parse().unwrap();
+                let exp: f64 = format_fixed(x, d).parse().unwrap();
+                assert_eq!(fixed, exp, "{x} at {d} decimals");
+            }
+        }
+    }
 
     #[test]
     fn shortest_round_trip_format() {

@@ -5,7 +5,7 @@ use illum::calc::{kept, GridResults, Interreflection, PointResult, Results, Shad
 use illum::compliance::CheckResult;
 use illum::io::printable;
 use illum::scene::Scene;
-use illum::units::format_fixed;
+use illum::units::{format_fixed, format_fixed_like};
 use std::fmt::Write;
 use unicode_width::UnicodeWidthStr;
 
@@ -65,14 +65,38 @@ fn grid_width(grids: &[GridResults]) -> usize {
     longest.max().unwrap_or(0).max(32)
 }
 
+/// The figures of the grid table, Eavg, Emin and Emax of every grid, each in the form of
+/// the table's largest (docs/cli.md, "Numbers"); the width their column needs, at least 10.
+fn grid_figures(grids: &[GridResults]) -> (Vec<[String; 3]>, usize) {
+    let all = grids
+        .iter()
+        .flat_map(|g| [g.stats.mean, g.stats.min, g.stats.max]);
+    let largest = largest(all);
+    let rows: Vec<[String; 3]> = grids
+        .iter()
+        .map(|g| [g.stats.mean, g.stats.min, g.stats.max].map(|v| format_fixed_like(v, 1, largest)))
+        .collect();
+    let width = rows.iter().flatten().map(String::len).max().unwrap_or(0);
+    (rows, width.max(10))
+}
+
+/// The largest finite magnitude of `values` (0 for none).
+fn largest(values: impl IntoIterator<Item = f64>) -> f64 {
+    values
+        .into_iter()
+        .filter(|v| v.is_finite())
+        .fold(0.0, |m, v| m.max(v.abs()))
+}
+
 fn grids(t: &mut String, grids: &[GridResults], unit: &str) {
     if grids.is_empty() {
         return;
     }
     let w = grid_width(grids);
+    let (figures, fw) = grid_figures(grids);
     let _ = writeln!(
         t,
-        "{} {:>11} {:>10} {:>10} {:>10} {:>6} {:>6}",
+        "{} {:>11} {:>fw$} {:>fw$} {:>fw$} {:>6} {:>6}",
         pad("grid", w),
         "points",
         "Eavg",
@@ -81,48 +105,53 @@ fn grids(t: &mut String, grids: &[GridResults], unit: &str) {
         "U0",
         "Ud"
     );
-    for g in grids {
+    for (g, [mean, min, max]) in grids.iter().zip(figures) {
         let s = &g.stats;
         let _ = writeln!(
             t,
-            "{} {:>11} {:>10} {:>10} {:>10} {:>6} {:>6}",
+            "{} {:>11} {mean:>fw$} {min:>fw$} {max:>fw$} {:>6} {:>6}",
             pad(&printable(&g.name), w),
             format!("{}×{}", g.points[0], g.points[1]),
-            f1(s.mean),
-            f1(s.min),
-            f1(s.max),
             format_fixed(s.u0, 2),
             format_fixed(s.ud, 2)
         );
-        if let Some(df) = &g.daylight_factor {
-            let _ = writeln!(
-                t,
-                "{:<w$} {:>11} daylight factor DFavg {:.2} %, DFmin {:.2} %, DFmax {:.2} % (of {:.0} {unit} unobstructed)",
-                "", "", df.mean_percent, df.min_percent, df.max_percent, df.reference,
-            );
-        }
-        super::summary_design::grid_kind(t, g, unit, w);
-        let mask = g.excluded_mask();
-        if let (Some(d), Some(i)) = (&g.direct, &g.indirect) {
-            let _ = writeln!(
-                t,
-                "{:<w$} {:>11} {:>10} (direct) + {} (indirect)",
-                "",
-                "",
-                f1(mean(&kept(d, &mask))),
-                f1(mean(&kept(i, &mask)))
-            );
-        }
-        if g.excluded > 0 {
-            let _ = writeln!(
-                t,
-                "{:<w$} {:>11} ({} of {} points excluded: off the floor / inside solids)",
-                "",
-                "",
-                g.excluded,
-                g.values.len()
-            );
-        }
+        grid_notes(t, g, unit, (w, fw));
+    }
+}
+
+/// The lines under a grid's row: daylight factor, receiver kind, the direct and indirect
+/// parts of Eavg (under its column, `fw` wide, after the name column `w`), exclusions.
+fn grid_notes(t: &mut String, g: &GridResults, unit: &str, (w, fw): (usize, usize)) {
+    if let Some(df) = &g.daylight_factor {
+        let _ = writeln!(
+            t,
+            "{:<w$} {:>11} daylight factor DFavg {:.2} %, DFmin {:.2} %, DFmax {:.2} % (of {} {unit} unobstructed)",
+            "", "", df.mean_percent, df.min_percent, df.max_percent, format_fixed(df.reference, 0),
+        );
+    }
+    super::summary_design::grid_kind(t, g, unit, w);
+    let mask = g.excluded_mask();
+    if let (Some(d), Some(i)) = (&g.direct, &g.indirect) {
+        let (d, i) = (mean(&kept(d, &mask)), mean(&kept(i, &mask)));
+        let total = d.abs().max(i.abs()).max(g.stats.mean.abs());
+        let _ = writeln!(
+            t,
+            "{:<w$} {:>11} {:>fw$} (direct) + {} (indirect)",
+            "",
+            "",
+            format_fixed_like(d, 1, total),
+            format_fixed_like(i, 1, total)
+        );
+    }
+    if g.excluded > 0 {
+        let _ = writeln!(
+            t,
+            "{:<w$} {:>11} ({} of {} points excluded: off the floor / inside solids)",
+            "",
+            "",
+            g.excluded,
+            g.values.len()
+        );
     }
 }
 
@@ -130,11 +159,18 @@ fn points(t: &mut String, points: &[PointResult], unit: &str) {
     if points.is_empty() {
         return;
     }
-    let _ = writeln!(t, "{:<45} {:>10}", "point", unit);
-    for p in points {
-        let _ = write!(t, "{} {:>10}", pad(&printable(&p.name), 45), f1(p.value));
+    let largest = largest(points.iter().map(|p| p.value));
+    let figures: Vec<String> = points
+        .iter()
+        .map(|p| format_fixed_like(p.value, 1, largest))
+        .collect();
+    let fw = figures.iter().map(String::len).max().unwrap_or(0).max(10);
+    let _ = writeln!(t, "{:<45} {unit:>fw$}", "point");
+    for (p, value) in points.iter().zip(figures) {
+        let _ = write!(t, "{} {value:>fw$}", pad(&printable(&p.name), 45));
         if let (Some(d), Some(i)) = (p.direct, p.indirect) {
-            let _ = write!(t, "   ({} direct + {} indirect)", f1(d), f1(i));
+            let like = |v| format_fixed_like(v, 1, p.value.abs().max(d.abs()).max(i.abs()));
+            let _ = write!(t, "   ({} direct + {} indirect)", like(d), like(i));
         }
         super::summary_design::point_kind(t, p);
         t.push('\n');
@@ -193,8 +229,19 @@ fn check(t: &mut String, c: &CheckResult) {
             "does NOT meet the requirement"
         }
     );
+    // The areas' Em in one form (docs/cli.md, "Numbers"): the form of the largest.
+    let means = c.areas.iter().flat_map(|a| &a.verdicts);
+    let largest = largest(
+        means
+            .filter(|v| v.criterion == illum::compliance::Criterion::MeanIlluminance)
+            .map(|v| v.value),
+    );
     for a in &c.areas {
-        let parts: Vec<String> = a.verdicts.iter().map(verdict).collect();
+        let parts: Vec<String> = a
+            .verdicts
+            .iter()
+            .map(|v| verdict_like(v, largest))
+            .collect();
         let _ = writeln!(t, "  {} {}", pad(a.area.name(), 24), parts.join(", "));
     }
     for n in &c.notes {
@@ -204,11 +251,17 @@ fn check(t: &mut String, c: &CheckResult) {
 
 /// "Em 370 lx < 500", "U0 0.64 ≥ 0.6", "Emax/Emin 12.3 ≤ 40".
 pub fn verdict(v: &illum::compliance::Verdict) -> String {
+    verdict_like(v, v.value)
+}
+
+/// [`verdict`] with Em in the form of `largest` (the largest Em of its table).
+fn verdict_like(v: &illum::compliance::Verdict, largest: f64) -> String {
     use illum::compliance::Criterion;
     let cmp = if v.pass { "≥" } else { "<" };
     match v.criterion {
         Criterion::MeanIlluminance => {
-            format!("Em {} lx {cmp} {}", format_fixed(v.value, 0), v.limit)
+            let em = format_fixed_like(v.value, 0, largest);
+            format!("Em {em} lx {cmp} {}", v.limit)
         }
         Criterion::MinIlluminance => format!("Emin {:.2} lx {cmp} {}", v.value, v.limit),
         Criterion::Uniformity => format!("U0 {:.2} {cmp} {}", v.value, v.limit),
@@ -252,7 +305,7 @@ fn interreflection(t: &mut String, ir: &Interreflection, flux: &str) {
         ir.patches,
         illum::units::count(ir.iterations, "sweep", "sweeps"),
         if ir.converged { "" } else { " (NOT converged)" },
-        format_fixed(ir.residual_flux, 3),
+        format_fixed_like(ir.residual_flux, 1, ir.emitted_flux),
         ir.residual_fraction,
         format_fixed(ir.emitted_flux, 1)
     );
@@ -263,26 +316,39 @@ fn interreflection(t: &mut String, ir: &Interreflection, flux: &str) {
             100.0 * ir.lost_fraction
         );
     }
+    surfaces(t, &ir.surfaces);
+}
+
+/// The surface table: E, M (one decimal) and L (two), each column in the form of its
+/// largest figure and as wide as its widest (at least 10).
+fn surfaces(t: &mut String, surfaces: &[illum::calc::SurfaceResult]) {
+    let column = |f: fn(&illum::calc::SurfaceResult) -> f64, decimals| {
+        let largest = largest(surfaces.iter().map(f));
+        let v: Vec<String> = surfaces
+            .iter()
+            .map(|s| format_fixed_like(f(s), decimals, largest))
+            .collect();
+        let width = v.iter().map(String::len).max().unwrap_or(0).max(10);
+        (v, width)
+    };
+    let (e, ew) = column(|s| s.illuminance, 1);
+    let (m, mw) = column(|s| s.exitance, 1);
+    let (l, lw) = column(|s| s.luminance, 2);
     let _ = writeln!(
         t,
-        "{:<32} {:>6} {:>9} {:>10} {:>10} {:>10}",
+        "{:<32} {:>6} {:>9} {:>ew$} {:>mw$} {:>lw$}",
         "surface", "side", "area m²", "E", "M", "L cd/m²"
     );
-    for s in &ir.surfaces {
+    for (k, s) in surfaces.iter().enumerate() {
         let _ = writeln!(
             t,
-            "{} {:>6} {:>9.2} {:>10} {:>10} {:>10}",
+            "{} {:>6} {:>9.2} {:>ew$} {:>mw$} {:>lw$}",
             pad(&printable(&s.name), 32),
             s.side.name(),
             s.area_m2,
-            f1(s.illuminance),
-            f1(s.exitance),
-            format_fixed(s.luminance, 2)
+            e[k],
+            m[k],
+            l[k]
         );
     }
-}
-
-/// One decimal, never "-0.0" (issue 23 item 19).
-fn f1(x: f64) -> String {
-    format_fixed(x, 1)
 }

@@ -310,17 +310,130 @@ fn an_unknown_top_level_key_is_called_a_key() {
     assert!(!e.contains("did you mean"), "{e}");
 }
 
-/// `--weather DIR` says the path is a directory (it said "unknown weather file type"), exit 1.
+/// `--weather DIR` says the path is a directory (it said "unknown weather file type"), exit 1,
+/// with no field between the path and the message (it read `weather: file: is a directory`).
 #[test]
 fn a_weather_directory_is_called_one() {
     let (d, scene) = tiny_scene("weather_dir");
     let o = illum(&["annual", &scene, "--weather", d.to_str().unwrap()]);
     let e = stderr(&o);
     assert_eq!(o.status.code(), Some(1), "{e}");
+    let want = format!(
+        "{}: is a directory: give a weather file in it, an EnergyPlus .epw or a Radiance .wea",
+        d.display()
+    );
+    assert!(e.contains(&want), "{e}");
+}
+
+/// Writes `text` as `name` in a fresh directory; its path.
+fn scene_file(tag: &str, name: &str, text: &str) -> String {
+    let p = tmpdir(tag).join(name);
+    fs::write(&p, text).unwrap();
+    p.to_string_lossy().into_owned()
+}
+
+/// Two directional lights of 1e308 lx straight down on a cylindrical grid: its values (the
+/// lights are on the receivers' axes) are 0 and its horizontal mean overflows. One message:
+/// the error, naming the scene file and the lights' lines (it warned "every value is 0"
+/// first, and blamed finite values "(the largest 0)" in nested parentheses).
+#[test]
+fn a_cylindrical_grid_under_overflowing_lights_says_one_thing() {
+    let light =
+        "[[light]]\ntype = \"directional\"\ndirection = [0, 0, -1]\nilluminance_lx = 1.5e308\n";
+    let grid = "[[grid]]\nname = \"g\"\nkind = \"cylindrical\"\ncorner = [0, 0, 0]\nedge1 = [1, 0, 0]\nedge2 = [0, 1, 0]\npoints = [2, 2]\n";
+    let s = scene_file("cyl_axis", "axis.toml", &format!("{light}{light}{grid}"));
+    let o = illum(&["calc", &s, "--quiet"]);
+    let e = stderr(&o);
+    assert_eq!(o.status.code(), Some(1), "{e}");
+    assert_eq!(e.lines().count(), 1, "one message: {e}");
     assert!(
-        e.contains(
-            ": is a directory: give a weather file in it, an EnergyPlus .epw or a Radiance .wea"
-        ),
+        e.starts_with(&format!(
+            "illum: error: {s}: grid 'g': a value is not finite: its horizontal_mean is inf: "
+        )),
         "{e}"
     );
+    assert!(e.contains("from light 'light 2' (line 5)"), "{e}");
+    // No parentheses inside parentheses, no 17-digit number.
+    let depth = e.chars().try_fold(0i32, |d, c| match c {
+        '(' if d >= 1 => Err(()),
+        '(' => Ok(d + 1),
+        ')' => Ok(d - 1),
+        _ => Ok(d),
+    });
+    assert!(depth.is_ok() && !e.contains("(the largest 0)"), "{e}");
+}
+
+/// A cylindrical point on that axis names its horizontal illuminance, the figure that is
+/// not finite (it said "the value", which is 0).
+#[test]
+fn a_cylindrical_points_error_names_the_figure() {
+    let light = "[[light]]\nname = \"lamp\"\ntype = \"point\"\nposition = [0, 0, 1e-160]\nintensity_cd = 1000\n";
+    let point = "[[point]]\nname = \"eye\"\nposition = [0, 0, 0]\nkind = \"cylindrical\"\n";
+    let s = scene_file("cyl_point", "eye.toml", &format!("{light}{point}"));
+    let o = illum(&["calc", &s, "--quiet"]);
+    let e = stderr(&o);
+    assert_eq!(o.status.code(), Some(1), "{e}");
+    let want = format!("illum: error: {s}: point 'eye': its horizontal illuminance is not finite (inf): the receiver at (0, 0, 0) m is 1e-160 m from light 'lamp' (line 1): ");
+    assert!(e.starts_with(&want), "{e}");
+}
+
+/// A number beyond a double's range is called one (`1e400` said "found inf"); TOML's own
+/// `inf` is still "found inf".
+#[test]
+fn a_number_out_of_range_is_called_so() {
+    let mesh =
+        |z: &str| format!("[[box]]\nmin = [0, 0, 0]\nmax = [1, 1, 1]\ntranslate = [0, 0, {z}]\n");
+    let s = scene_file("range", "range.toml", &mesh("1e400"));
+    let e = stderr(&illum(&["calc", &s]));
+    assert!(
+        e.contains(&format!(
+            "{s}:4: [[box]] #1: translate: must be a finite number: 1e400 is out of range"
+        )),
+        "{e}"
+    );
+    let s = scene_file("range_inf", "inf.toml", &mesh("inf"));
+    let e = stderr(&illum(&["calc", &s]));
+    assert!(
+        e.contains("translate: must be a finite number, found inf"),
+        "{e}"
+    );
+}
+
+/// The unknown-key hint of a `[[box]]` comes from its own keys: `colour` is not "'spectrum'
+/// of [[light]]" (a light's key, which a box does not take).
+#[test]
+fn an_unknown_keys_hint_stays_in_its_table() {
+    let s = scene_file(
+        "colour",
+        "box.toml",
+        "[[box]]\nmin = [0, 0, 0]\nmax = [1, 1, 1]\ncolour = \"red\"\n",
+    );
+    let o = illum(&["calc", &s]);
+    let e = stderr(&o);
+    assert_eq!(o.status.code(), Some(1), "{e}");
+    assert!(e.contains("unknown key 'colour' for [[box]]"), "{e}");
+    assert!(!e.contains("[[light]]") && !e.contains("'spectrum'"), "{e}");
+}
+
+/// An empty or blank grid or point name is refused at its line (it wrote `grid____.csv`).
+#[test]
+fn an_empty_name_is_refused_at_its_line() {
+    for (table, name) in [("grid", "\"\""), ("point", "\"  \"")] {
+        let body = match table {
+            "grid" => "corner = [0, 0, 0]\nedge1 = [1, 0, 0]\nedge2 = [0, 1, 0]\npoints = [2, 2]\n",
+            _ => "position = [0, 0, 0]\n",
+        };
+        let text = format!(
+            "{}[[{table}]]\nname = {name}\n{body}",
+            TINY.split("[[point]]").next().unwrap()
+        );
+        let s = scene_file(&format!("empty_{table}"), "empty.toml", &text);
+        let o = illum(&["calc", &s]);
+        let e = stderr(&o);
+        assert_eq!(o.status.code(), Some(1), "{e}");
+        assert!(
+            e.contains(&format!("{s}:7: [[{table}]] #1: name: must not be empty")),
+            "{table}: {e}"
+        );
+    }
 }

@@ -29,7 +29,7 @@ use std::path::{Path, PathBuf};
 /// Its message is printable: control characters and terminal escape sequences in any of the
 /// fields are shown escaped ([`printable`]).
 #[derive(Clone, Debug, PartialEq, Eq, thiserror::Error)]
-#[error("{}{}: {}: {}", printable(&path.display().to_string()), if *line > 0 { format!(":{line}") } else { String::new() }, printable(field), printable(message))]
+#[error("{}", file_error_text(path, *line, field, message))]
 pub struct FileError {
     /// The file, as given (or resolved against the file that named it).
     pub path: PathBuf,
@@ -61,6 +61,20 @@ impl FileError {
             message: message.into(),
         }
     }
+}
+
+/// `path:line: field: message`, printable; an error about the whole file (line 0, field
+/// "file") is `path: message` (it read `weather: file: is a directory`).
+fn file_error_text(path: &Path, line: usize, field: &str, message: &str) -> String {
+    let mut t = printable(&path.display().to_string()).into_owned();
+    if line > 0 {
+        let _ = write!(t, ":{line}");
+    }
+    if line > 0 || field != "file" {
+        let _ = write!(t, ": {}", printable(field));
+    }
+    let _ = write!(t, ": {}", printable(message));
+    t
 }
 
 /// Why bytes are not text a reader can use.
@@ -409,10 +423,7 @@ mod tests {
             message: "bad".into(),
         };
         assert_eq!(e.to_string(), "a.ies:3: lamps: bad");
-        assert_eq!(
-            FileError::whole(Path::new("b"), "x").to_string(),
-            "b: file: x"
-        );
+        assert_eq!(FileError::whole(Path::new("b"), "x").to_string(), "b: x");
         let e = FileError::at(Path::new("c\u{1b}"), 1, "f", "found '\u{1b}[2J'");
         assert_eq!(e.to_string(), "c\\x1b:1: f: found '\\x1b[2J'");
     }

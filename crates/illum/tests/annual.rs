@@ -357,6 +357,7 @@ fn an_overcast_hour_with_interreflection_matches_calc() {
         name: "sky".into(),
         light: std::sync::Arc::new(SkyLight::new(sky)),
         maintenance_factor: None,
+        line: 0,
     }];
     let calc = illum::calc::prepare(&sc, &illum::calc::Options::default()).unwrap();
     let want = calc.illuminance_at(p.sensors());

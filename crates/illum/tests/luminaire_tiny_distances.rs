@@ -70,7 +70,7 @@ fn an_overflowing_receiver_is_named_with_its_light() {
         .to_string();
     assert_eq!(
         e,
-        "point 'p': the value is not finite (the receiver at (0, 0, 0) m is 1e-154 m from light 'downlight': its illuminance there, intensity / distance², is beyond the largest number a double holds (1.8e308); move the receiver or the light)"
+        "point 'p': its value is not finite (inf): the receiver at (0, 0, 0) m is 1e-154 m from light 'downlight' (line 1): its illuminance there, intensity / distance², is beyond the largest number a double holds, 1.8e308; move the receiver or the light"
     );
     let r = illum::calc::run(&scene(1e-140), &opts).unwrap();
     assert!(
@@ -101,7 +101,7 @@ fn the_light_that_overflows_is_named_not_the_nearest() {
     let two = light("faint", "1e-160", "1e-30") + &light("bright", "1e-154", "1000") + point;
     assert_eq!(
         run(two),
-        "point 'p': the value is not finite (the receiver at (0, 0, 0) m is 1e-154 m from light 'bright': its illuminance there, intensity / distance², is beyond the largest number a double holds (1.8e308); move the receiver or the light)"
+        "point 'p': its value is not finite (inf): the receiver at (0, 0, 0) m is 1e-154 m from light 'bright' (line 6): its illuminance there, intensity / distance², is beyond the largest number a double holds, 1.8e308; move the receiver or the light"
     );
     let near = light("near", "1e-160", "1000") + point;
     assert!(

@@ -83,7 +83,11 @@ fn finite_values_whose_mean_overflows_are_an_error() {
 fn a_cylindrical_point_on_a_lights_axis_is_an_error_naming_it() {
     let point = "[[point]]\nname = \"eye\"\nposition = [0, 0, 0]\nkind = \"cylindrical\"\n";
     let e = error(&(light("[0, 0, 1e-160]", "1000") + point));
-    assert!(e.starts_with("point 'eye': the value is not finite"), "{e}");
+    // The figure that overflowed is named: the value (Ez, 0 on the axis) is finite.
+    assert!(
+        e.starts_with("point 'eye': its horizontal illuminance is not finite (inf): "),
+        "{e}"
+    );
     assert!(e.contains("from light 'lamp'"), "{e}");
 }
 

@@ -686,7 +686,7 @@ pub(super) fn non_finite_error(scene: &Scene, results: &super::Results) -> Optio
         ("points", Some(k)) if k < scene.points.len() => Some(CalcError::PointNotFinite {
             point: scene.points[k].name.clone(),
             cause: format!(
-                "its {what} is {}: {}",
+                "its {what} is not finite ({}): {}",
                 bad.value,
                 point_cause(scene, scene.points[k].receiver, bad.field())
             ),
@@ -717,10 +717,29 @@ fn grid_cause(scene: &Scene, k: usize, g: &super::GridResults, bad: &NonFinite) 
     }
     let largest = g.values.iter().fold(0.0f64, |m, v| m.max(v.abs()));
     format!(
-        "{head}, though each of its {} values is finite (the largest {}): they are too large to add up or divide in a double (1.8e308); lower the emissions",
+        "{head}, though each of its {} values is finite, the largest {largest:.3e}: they are too large to add up or divide in a double, whose largest is 1.8e308; lower the emissions",
         g.values.len(),
-        format_number(largest)
     )
+}
+
+/// The error for point `k` (`p`, its results) when its value or its horizontal
+/// illuminance is not finite, naming which: a cylindrical point's horizontal illuminance
+/// was reported as "the value".
+pub(super) fn point_error(scene: &Scene, k: usize, p: &super::PointResult) -> Option<CalcError> {
+    let (what, value, field) = if !p.value.is_finite() {
+        ("value", p.value, "value")
+    } else {
+        let h = p.horizontal.filter(|h| !h.is_finite())?;
+        ("horizontal illuminance", h, "horizontal")
+    };
+    let r = scene.points.get(k)?.receiver;
+    Some(CalcError::PointNotFinite {
+        point: p.name.clone(),
+        cause: format!(
+            "its {what} is not finite ({value}): {}",
+            point_cause(scene, r, field)
+        ),
+    })
 }
 
 /// Why a point's figure `field` is not finite (the horizontal illuminance's normal for
@@ -734,15 +753,21 @@ fn point_cause(scene: &Scene, r: Receiver, field: &str) -> String {
     super::not_finite_cause(scene, Receiver { normal, ..r })
 }
 
-/// Whether a light's direct illuminance at `r` is not finite or a light is nearer than
-/// [`super::OVERFLOW_DISTANCE_M`], so that [`super::not_finite_cause`] names it.
+/// Whether the lights' direct illuminance at `r` is not finite (one light's, or their sum)
+/// or a light is nearer than [`super::OVERFLOW_DISTANCE_M`], so that
+/// [`super::not_finite_cause`] names it.
 fn light_overflows(scene: &Scene, r: Receiver) -> bool {
-    scene.lights.iter().any(|l| {
-        !l.light.illuminance(r.position, r.normal).is_finite()
-            || l.light
-                .position()
-                .is_some_and(|q| super::distance(q, r.position) < super::OVERFLOW_DISTANCE_M)
-    })
+    let values = scene
+        .lights
+        .iter()
+        .map(|l| l.light.illuminance(r.position, r.normal));
+    let near = scene.lights.iter().any(|l| {
+        l.light
+            .position()
+            .is_some_and(|q| super::distance(q, r.position) < super::OVERFLOW_DISTANCE_M)
+    });
+    // The sum is not finite also where each light's value is (their sum overflows).
+    near || !values.sum::<f64>().is_finite()
 }
 
 #[cfg(test)]

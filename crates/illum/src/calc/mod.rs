@@ -63,7 +63,7 @@ pub enum CalcError {
     Interreflection(RadiosityError),
     /// A grid value came out NaN or infinite (emissions too large to add up in an f64, or a
     /// bug).
-    #[error("grid '{grid}': a value is not finite ({cause})")]
+    #[error("grid '{grid}': a value is not finite: {cause}")]
     NotFinite {
         /// The grid's name.
         grid: String,
@@ -71,7 +71,7 @@ pub enum CalcError {
         cause: String,
     },
     /// A point's value came out NaN or infinite (as [`CalcError::NotFinite`]).
-    #[error("point '{point}': the value is not finite ({cause})")]
+    #[error("point '{point}': {cause}")]
     PointNotFinite {
         /// The point's name.
         point: String,
@@ -80,7 +80,7 @@ pub enum CalcError {
     },
     /// Another figure of the results came out NaN or infinite (an observer's, a
     /// requirement's, the interreflection's, …): where it is in the document.
-    #[error("{place}: a value is not finite ({cause})")]
+    #[error("{place}: a value is not finite: {cause}")]
     ValueNotFinite {
         /// The figure's place in the results document (`observers[0].ugr`).
         place: String,
@@ -224,11 +224,14 @@ pub fn run_prepared(
         } else {
             Stats::of(&kept(&values, &mask))
         };
-        if let Some(w) = checks::dark_grid_warning(scene, k, g, &stats) {
+        let horizontal_mean = kinds::horizontal_mean(prepared, g, kind);
+        // A horizontal mean that is not finite ends the run in its error: no "every value
+        // is 0" warning before it (a cylindrical grid under the lights said both).
+        let overflows = horizontal_mean.is_some_and(|h| !h.is_finite());
+        if let Some(w) = checks::dark_grid_warning(scene, k, g, &stats).filter(|_| !overflows) {
             warn(w);
         }
         let df = scene.daylight_factor.get(k).copied().unwrap_or(false);
-        let horizontal_mean = kinds::horizontal_mean(prepared, g, kind);
         grids.push(GridResults {
             name: g.name.clone(),
             points: [g.n1, g.n2],
@@ -350,12 +353,6 @@ fn points(
     let c = prepared.evaluate(Receivers::List(&receivers), progress)?;
     count(shadows, c.shadows);
     let values = c.total();
-    if let Some(k) = values.iter().position(|v| !v.is_finite()) {
-        return Err(CalcError::PointNotFinite {
-            point: scene.points[k].name.clone(),
-            cause: not_finite_cause(scene, scene.points[k].receiver),
-        });
-    }
     let mut out: Vec<PointResult> = scene
         .points
         .iter()
@@ -371,13 +368,16 @@ fn points(
         })
         .collect();
     kinds::point_kinds(scene, prepared, &mut out, progress)?;
-    if let Some(k) = out.iter().position(|p| !p.value.is_finite()) {
-        return Err(CalcError::PointNotFinite {
-            point: out[k].name.clone(),
-            cause: not_finite_cause(scene, scene.points[k].receiver),
-        });
+    // Checked once each point has its kind's figures: a cylindrical point's planar value
+    // (computed first, then replaced) is not the figure to blame.
+    match out
+        .iter()
+        .enumerate()
+        .find_map(|(k, p)| checks::point_error(scene, k, p))
+    {
+        Some(e) => Err(e),
+        None => Ok(out),
     }
-    Ok(out)
 }
 
 /// Below this distance from a light's position, 10⁻¹⁰⁰ m, a value that is not finite is put
@@ -406,14 +406,14 @@ pub fn not_finite_cause(scene: &Scene, r: Receiver) -> String {
             1 => String::new(),
             n => format!(" (and {} more: {})", n - 1, quoted_names(&bad[1..])),
         };
-        let name = crate::io::printable(&l.name);
+        let name = light_named(l);
         return match l.light.position().map(|q| distance(q, p)) {
             Some(d) if d < OVERFLOW_DISTANCE_M => format!(
-                "the receiver at {at} is {} m from light '{name}'{others}: its illuminance there, intensity / distance², is beyond the largest number a double holds (1.8e308); move the receiver or the light",
+                "the receiver at {at} is {} m from {name}{others}: its illuminance there, intensity / distance², is beyond the largest number a double holds, 1.8e308; move the receiver or the light",
                 fmt(d)
             ),
             _ => format!(
-                "at the receiver {at}, light '{name}'{others} gives a direct illuminance that is not finite ({}); check its emission and its position",
+                "at the receiver {at}, {name}{others} gives a direct illuminance that is not finite, {}; check its emission and its position",
                 fmt(v)
             ),
         };
@@ -443,22 +443,31 @@ fn finite_lights_cause(values: &[(&crate::scene::SceneLight, f64)], p: DVec3, at
         .min_by(|a, b| a.0.total_cmp(&b.0));
     if let Some((d, l)) = nearest {
         return format!(
-            "the receiver at {at} is {} m from light '{}': a quantity there divided by the distance² is beyond the largest number a double holds (1.8e308); move the receiver or the light",
+            "the receiver at {at} is {} m from {}: a quantity there divided by the distance² is beyond the largest number a double holds, 1.8e308; move the receiver or the light",
             fmt(d),
-            crate::io::printable(&l.name)
+            light_named(l)
         );
     }
     let sum: f64 = values.iter().map(|(_, v)| v).sum();
     match values.iter().max_by(|a, b| a.1.total_cmp(&b.1)) {
         Some((l, v)) if !sum.is_finite() => format!(
-            "at the receiver {at}: the lights' direct illuminances are each finite but add up beyond the largest number a double holds (1.8e308); the largest is light '{}'s, {}; lower the emissions",
-            crate::io::printable(&l.name),
-            fmt(*v)
+            "at the receiver {at}: the lights' direct illuminances are each finite but add up beyond the largest number a double holds, 1.8e308; the largest is {v:.3e}, from {}; lower the emissions",
+            light_named(l)
         ),
         _ => format!(
             "at the receiver {at}: not attributable to a light (each light's unoccluded direct illuminance there is finite, {} in all); please report this",
             fmt(sum)
         ),
+    }
+}
+
+/// "light 'bulb' (line 3)": a light as a message names it, with its table's line in the
+/// scene file when it has one.
+fn light_named(l: &crate::scene::SceneLight) -> String {
+    let name = crate::io::printable(&l.name);
+    match l.line {
+        0 => format!("light '{name}'"),
+        n => format!("light '{name}' (line {n})"),
     }
 }
 

@@ -87,6 +87,7 @@ pub(super) fn expand(tb: &Table, cx: &mut Context) -> Result<Vec<SceneLight>, Sc
                 name: format!("{name} {},{}", i + 1, j + 1),
                 light: placement.at(p * cx.scale, placement.c0),
                 maintenance_factor: mf,
+                line: tb.line,
             });
         }
     }

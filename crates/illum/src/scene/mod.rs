@@ -54,14 +54,28 @@ pub type SceneError = crate::io::FileError;
 
 /// The table part of a scene error's field (`[[light]] #2 (disk)`).
 pub fn scene_table(e: &SceneError) -> &str {
-    e.field
-        .rsplit_once(": ")
-        .map_or(e.field.as_str(), |(t, _)| t)
+    key_split(&e.field).map_or(e.field.as_str(), |i| &e.field[..i])
 }
 
 /// The key part of a scene error's field ("radius"; empty for a table as a whole).
 pub fn scene_key(e: &SceneError) -> &str {
-    e.field.rsplit_once(": ").map_or("", |(_, k)| k)
+    key_split(&e.field).map_or("", |i| &e.field[i + 2..])
+}
+
+/// Where a field's key follows its table: the last ": " outside a quoted name (a table's
+/// label quotes its name, `[[box]] #1 'shelf: top'`, which split the field there).
+fn key_split(field: &str) -> Option<usize> {
+    let b = field.as_bytes();
+    let (mut quoted, mut split) = (false, None);
+    for (i, &c) in b.iter().enumerate() {
+        match c {
+            b'\'' if !quoted && i > 0 && b[i - 1] == b' ' => quoted = true,
+            b'\'' if quoted && matches!(b.get(i + 1), None | Some(b' ' | b':')) => quoted = false,
+            b':' if !quoted && b.get(i + 1) == Some(&b' ') => split = Some(i),
+            _ => {}
+        }
+    }
+    split
 }
 
 /// `file` (the value of `key` in `tb`) resolved against the scene's directory; when nothing
@@ -126,6 +140,9 @@ pub struct SceneLight {
     /// The maintenance factor applied to its emission (`maintenance_factor`, or CIE 97's
     /// LLMF × LSF × LMF × RSMF), if its table gives one.
     pub maintenance_factor: Option<f64>,
+    /// The line of its table (`[[light]]`, `[[array]]`, …) in the scene file, from 1; 0 for
+    /// a light made in code. Messages about the light name it.
+    pub line: usize,
 }
 
 /// A named receiver point.
@@ -537,10 +554,12 @@ fn tables_and_keys() -> Vec<(&'static str, Vec<&'static str>)> {
     ]
 }
 
-/// " ('tolerance' is a key of [calc])" when other tables take `key`, or " ('maintenance_factor'
-/// is 'multiplier' of [[light]])" when they take the key it is another name for; empty
-/// otherwise (also when the key it is another name for is `allowed` here: the message
-/// suggests that one). `what` is the table the key was given in (left out of the answer).
+/// " ('tolerance' is a key of [calc])" when other tables take `key` itself; empty otherwise
+/// (also when the key it is another name for is `allowed` here: the message suggests that).
+/// A key that is another name for a known one (`colour` for `spectrum`) is hinted only from
+/// the table it was given in (the message's "did you mean"), never as another table's key:
+/// a `[[box]]`'s `colour` was answered "'colour' is 'spectrum' of [[light]]". `what` is the
+/// table the key was given in (left out of the answer).
 pub(crate) fn key_elsewhere(key: &str, what: &str, allowed: &[&str]) -> String {
     let tables = tables_and_keys();
     let holding = |k: &str| -> Vec<&str> {
@@ -550,15 +569,13 @@ pub(crate) fn key_elsewhere(key: &str, what: &str, allowed: &[&str]) -> String {
             .map(|(t, _)| *t)
             .collect()
     };
-    let (found, how) = match value::alias(key) {
-        Some(a) if allowed.contains(&a) => return String::new(),
-        Some(a) => (holding(a), format!("'{a}' of")),
-        None => (holding(key), "a key of".to_string()),
-    };
-    match found.as_slice() {
+    if value::alias(key).is_some_and(|a| allowed.contains(&a)) {
+        return String::new(); // "did you mean" names it
+    }
+    match holding(key).as_slice() {
         [] => String::new(),
-        [one] => format!(" ('{key}' is {how} {one})"),
-        [init @ .., last] => format!(" ('{key}' is {how} {} and {last})", init.join(", ")),
+        [one] => format!(" ('{key}' is a key of {one})"),
+        [init @ .., last] => format!(" ('{key}' is a key of {} and {last})", init.join(", ")),
     }
 }
 
@@ -914,9 +931,7 @@ pub const POINT_KEYS: [SceneKey; 5] = [
 fn parse_point(tb: &Table, i: usize, scale: f64) -> Result<ScenePoint, SceneError> {
     let keys: Vec<&str> = POINT_KEYS.iter().map(|k| k.name).collect();
     tb.check_allowed(&keys, "[[point]]")?;
-    let name = tb
-        .str_opt("name")?
-        .unwrap_or_else(|| format!("point {}", i + 1));
+    let name = tb.name_opt()?.unwrap_or_else(|| format!("point {}", i + 1));
     let position = tb.vec_req("position")? * scale;
     let normal = tb.unit("normal", Some(DVec3::Z))?;
     Ok(ScenePoint {
@@ -1035,9 +1050,7 @@ fn parse_calc(tb: &Table) -> Result<CalcOptions, SceneError> {
 }
 
 fn parse_grid(tb: &Table, i: usize, scale: f64) -> Result<CalcGrid, SceneError> {
-    let name = tb
-        .str_opt("name")?
-        .unwrap_or_else(|| format!("grid {}", i + 1));
+    let name = tb.name_opt()?.unwrap_or_else(|| format!("grid {}", i + 1));
     let corner = tb.vec_req("corner")? * scale;
     let e1 = tb.vec_req("edge1")? * scale;
     let e2 = tb.vec_req("edge2")? * scale;
@@ -1105,6 +1118,34 @@ fn grid_points(tb: &Table, l1: f64, l2: f64, scale: f64) -> Result<(usize, usize
         ));
     }
     Ok((n1, n2))
+}
+
+#[cfg(test)]
+mod field_tests {
+    use super::*;
+
+    /// A name with ": " in a table's label is not where the key starts.
+    #[test]
+    fn a_quoted_name_does_not_split_the_field() {
+        let e = |field: &str| SceneError::at(Path::new("s.toml"), 3, field, "bad");
+        let named = e("[[box]] #1 'shelf: top'");
+        assert_eq!(
+            (scene_table(&named), scene_key(&named)),
+            ("[[box]] #1 'shelf: top'", "")
+        );
+        let keyed = e("[[box]] #1 'shelf: top': min");
+        assert_eq!(
+            (scene_table(&keyed), scene_key(&keyed)),
+            ("[[box]] #1 'shelf: top'", "min")
+        );
+        let inner = e("[[room]] #1: reflectance: floor");
+        assert_eq!(
+            (scene_table(&inner), scene_key(&inner)),
+            ("[[room]] #1: reflectance", "floor")
+        );
+        let plain = e("[calc]");
+        assert_eq!((scene_table(&plain), scene_key(&plain)), ("[calc]", ""));
+    }
 }
 
 #[cfg(test)]

@@ -942,7 +942,7 @@ fn workplane(
     Ok(Workplane {
         grid: CalcGrid {
             name: wtb
-                .str_opt("name")?
+                .name_opt()?
                 .unwrap_or_else(|| format!("{room} workplane")),
             corner: corner.extend(z0 + h),
             edge1: (e1 - d1 * (2.0 * border)).extend(0.0),
@@ -989,7 +989,7 @@ fn polygon_workplane(
     let (n1, n2) = grid_points(wtb, size.x, size.y, scale)?;
     let grid = CalcGrid {
         name: wtb
-            .str_opt("name")?
+            .name_opt()?
             .unwrap_or_else(|| format!("{room} workplane")),
         corner: lo.extend(z),
         edge1: DVec3::new(size.x, 0.0, 0.0),

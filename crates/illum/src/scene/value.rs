@@ -298,6 +298,18 @@ impl<'a, 'i> Table<'a, 'i> {
         Ok(())
     }
 
+    /// The table's `name`, refused when empty or blank (a grid named `""` wrote
+    /// `grid____.csv`): leave the key out for the default name.
+    pub fn name_opt(&self) -> Result<Option<String>, SceneError> {
+        let name = self.str_opt("name")?;
+        if name.as_deref().is_some_and(|n| n.trim().is_empty()) {
+            let line = self.line_of_key("name");
+            let m = "must not be empty: give a name, or leave the key out for the default one";
+            return Err(self.err_at(line, "name", m));
+        }
+        Ok(name)
+    }
+
     pub fn str_opt(&self, key: &str) -> Result<Option<String>, SceneError> {
         match self.get(key) {
             None => Ok(None),
@@ -318,14 +330,15 @@ impl<'a, 'i> Table<'a, 'i> {
     }
 
     pub fn number_of(&self, v: &DeValue, line: usize, key: &str) -> Result<f64, SceneError> {
-        let x = match v {
-            DeValue::Integer(i) => i
-                .as_str()
-                .replace('_', "")
-                .parse::<f64>()
-                .ok()
-                .filter(|_| i.radix() == 10),
-            DeValue::Float(f) => f.as_str().replace('_', "").parse::<f64>().ok(),
+        let (x, text) = match v {
+            DeValue::Integer(i) => {
+                let t = i.as_str().replace('_', "");
+                (t.parse::<f64>().ok().filter(|_| i.radix() == 10), t)
+            }
+            DeValue::Float(f) => {
+                let t = f.as_str().replace('_', "");
+                (t.parse::<f64>().ok(), t)
+            }
             other => {
                 return Err(self.err_at(
                     line,
@@ -336,7 +349,7 @@ impl<'a, 'i> Table<'a, 'i> {
         };
         match x {
             Some(x) if x.is_finite() => Ok(x),
-            Some(x) => Err(self.err_at(line, key, format!("must be a finite number, found {x}"))),
+            Some(x) => Err(self.err_at(line, key, not_finite(x, &text))),
             None => Err(self.err_at(line, key, "must be a decimal number")),
         }
     }
@@ -578,4 +591,16 @@ fn edit_distance(a: &str, b: &str) -> usize {
         prev = cur;
     }
     prev[b.len()]
+}
+
+/// The message for a number that is not finite: TOML's own `inf` or `nan`, or a literal
+/// beyond a double's range (`1e400` reads as ∞: it said "found inf").
+fn not_finite(x: f64, text: &str) -> String {
+    let literal = text.trim_start_matches(['+', '-']);
+    if literal == "inf" || literal == "nan" {
+        format!("must be a finite number, found {x}")
+    } else {
+        let text = crate::io::printable(text);
+        format!("must be a finite number: {text} is out of range (a double holds magnitudes up to about 1.8e308)")
+    }
 }

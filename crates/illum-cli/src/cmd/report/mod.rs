@@ -64,7 +64,7 @@ pub fn run(a: &ReportArgs) -> CliResult {
         calc::run_prepared(&scene, &prepared, &bar).map(|results| (prepared, results))
     });
     bar.finish();
-    let (prepared, results) = computed.map_err(CliError::input)?;
+    let (prepared, results) = computed.map_err(|e| crate::cmd::calc::calc_error(&a.scene, e))?;
     let scale = crate::cmd::calc::surface_scale(&a.surface_scale)?;
     let document = html::document(&a.scene, &scene, &prepared, &results, scale)?;
     output::write_file(&a.output, document.as_bytes(), a.force, &inputs)?;

@@ -572,7 +572,7 @@ fn build_light(
             family.quantity.name()
         ));
     }
-    Ok(named(&name, lights, tb.has("positions"), mf))
+    Ok(named(&name, lights, tb.has("positions"), (mf, tb.line)))
 }
 
 /// One table's lights with their names: the table's, or "<name> k" (from 1) for several.
@@ -580,7 +580,7 @@ fn named(
     name: &str,
     lights: Vec<Arc<dyn Light>>,
     several: bool,
-    maintenance_factor: Option<f64>,
+    (maintenance_factor, line): (Option<f64>, usize),
 ) -> Vec<SceneLight> {
     let several = several || lights.len() > 1;
     lights
@@ -594,6 +594,7 @@ fn named(
             },
             light,
             maintenance_factor,
+            line,
         })
         .collect()
 }

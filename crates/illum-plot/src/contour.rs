@@ -376,24 +376,79 @@ fn overlay(
 /// The least margin, px, between a plan's title and the picture's sides.
 const TITLE_MARGIN: f64 = 12.0;
 
-/// A plan's title, centred at the top of a picture `width` px wide, in [`title_px`].
+/// A plan's title, centred at the top of a picture `width` px wide: one line in
+/// [`title_px`], or two ([`title_lines`]) where one would be smaller than [`TITLE_MIN_PX`].
 fn plan_title(svg: &mut Svg, title: &str, width: f64) {
-    svg.bold_text(
-        width / 2.0,
-        30.0,
-        title,
-        title_px(title, width),
-        Anchor::Middle,
-    );
+    for (k, (line, px)) in title_lines(title, width).iter().enumerate() {
+        let y = 30.0 + k as f64 * (px + 4.0);
+        svg.bold_text(width / 2.0, y, line, *px, Anchor::Middle);
+    }
+}
+
+/// The smallest size of a title's line, px: below it a long title goes on two lines (it was
+/// set down to 6 px, unreadable).
+const TITLE_MIN_PX: f64 = 11.0;
+
+/// The lines of a title and their sizes, px: the title in [`title_px`] when that is at
+/// least [`TITLE_MIN_PX`]; else two lines, split at the " — " or ", " or space nearest its
+/// middle, each at the size that fits (at least [`TITLE_MIN_PX`], a line still too wide cut
+/// with "…").
+fn title_lines(title: &str, width: f64) -> Vec<(String, f64)> {
+    let px = title_px(title, width);
+    if px >= TITLE_MIN_PX {
+        return vec![(title.to_string(), px)];
+    }
+    let Some((end, start)) = title_break(title) else {
+        return vec![(fitted(title, width), TITLE_MIN_PX)];
+    };
+    let (a, b) = (&title[..end], &title[start..]);
+    let px = title_px(a, width).min(title_px(b, width)).max(TITLE_MIN_PX);
+    vec![(fitted(a, width), px), (fitted(b, width), px)]
+}
+
+/// Where to break a title, (end of the first line, start of the second): at the " — "
+/// (dropped), else the ", " (its comma kept) or else the space nearest its middle.
+fn title_break(title: &str) -> Option<(usize, usize)> {
+    let middle = title.len() / 2;
+    let nearest = |sep: &str, kept: usize| {
+        title
+            .match_indices(sep)
+            .map(|(i, _)| (i + kept, i + sep.len()))
+            .min_by_key(|&(i, _)| i.abs_diff(middle))
+    };
+    nearest(" — ", 0)
+        .or_else(|| nearest(", ", 1))
+        .or_else(|| nearest(" ", 0))
+}
+
+/// `line`, cut with "…" to fit `width` px at [`TITLE_MIN_PX`] (whole when it fits).
+fn fitted(line: &str, width: f64) -> String {
+    let room = width - 2.0 * TITLE_MARGIN;
+    let fits = |s: &str| crate::bold_text_width(s, TITLE_MIN_PX).is_none_or(|w| w <= room);
+    if fits(line) {
+        return line.to_string();
+    }
+    let chars: Vec<char> = line.chars().collect();
+    let (mut lo, mut hi) = (0, chars.len());
+    while lo + 1 < hi {
+        let mid = (lo + hi) / 2;
+        let s: String = chars[..mid].iter().chain(['…'].iter()).collect();
+        if fits(&s) {
+            lo = mid;
+        } else {
+            hi = mid;
+        }
+    }
+    chars[..lo].iter().chain(['…'].iter()).collect()
 }
 
 /// The title's font size, px: [`TITLE_PX`], or smaller for a title that would not fit in
 /// `width` px with [`TITLE_MARGIN`] each side (a long grid name: the title was clipped at
-/// both ends), measured as the renderer lays it out; at least 6 px.
+/// both ends), measured as the renderer lays it out.
 fn title_px(title: &str, width: f64) -> f64 {
     let room = width - 2.0 * TITLE_MARGIN;
     match crate::bold_text_width(title, TITLE_PX) {
-        Some(w) if w > room => (TITLE_PX * room / w).max(6.0),
+        Some(w) if w > room => TITLE_PX * room / w,
         _ => TITLE_PX,
     }
 }
@@ -979,6 +1034,36 @@ mod tests {
             title_px("workplane — daylight autonomy DA300, mean 49.9 %", 900.0),
             TITLE_PX
         );
+    }
+
+    /// A title that one line would set under 11 px goes on two lines of at least 11 px
+    /// that fit, every word kept (it was set down to 6 px); one unbreakable name is cut.
+    #[test]
+    fn a_very_long_title_goes_on_two_readable_lines() {
+        let name = "ground floor open plan workplane of the east wing beside the atrium, level 2";
+        let title = format!(
+            "{name} — Eavg 3.69409692e8 lx, Emin 2.33214794e8, Emax 4.27731958e8, U0 0.63, Ud 0.55"
+        );
+        assert!(title_px(&title, 900.0) < TITLE_MIN_PX);
+        let lines = title_lines(&title, 900.0);
+        assert_eq!(lines.len(), 2, "{lines:?}");
+        for (line, px) in &lines {
+            assert!(*px >= TITLE_MIN_PX, "{px}");
+            let w = crate::bold_text_width(line, *px).unwrap();
+            assert!(w <= 900.0 - 2.0 * TITLE_MARGIN + 1.0, "{line}: {w} px");
+        }
+        assert_eq!(lines[0].0, name);
+        assert!(lines[1].0.starts_with("Eavg") && lines[1].0.ends_with("Ud 0.55"));
+        let v: Vec<f64> = (0..16).map(|k| k as f64).collect();
+        let svg = isolux_svg(&Field::new(4, 4, 2.0, 2.0, &v), &title, "lx", &[], &[]).unwrap();
+        assert_eq!(
+            svg.matches("font-weight=\"bold\"").count(),
+            2,
+            "two title lines"
+        );
+        let one = "x".repeat(400);
+        let lines = title_lines(&one, 900.0);
+        assert!(lines.len() == 1 && lines[0].0.ends_with('…'), "{lines:?}");
     }
 
     /// The legend names only the kinds of light drawn: a map with one luminous area (a

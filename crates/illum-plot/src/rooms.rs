@@ -183,9 +183,10 @@ pub(crate) fn legend(rooms: &[PlanRoom], tasks: &[PlanTask]) -> String {
         parts.push(format!("\nglazing (surfaces with tau): {how}"));
     }
     if !tasks.is_empty() {
-        let near = tasks.iter().any(|t| !t.surrounding.is_empty());
-        let far = tasks.iter().any(|t| !t.background.is_empty());
-        // Only the bands drawn are named.
+        let floors: Vec<&[(f64, f64)]> = walled.iter().map(|r| r.floor.as_slice()).collect();
+        let near = tasks.iter().any(|t| shows(&t.surrounding, &floors));
+        let far = tasks.iter().any(|t| shows(&t.background, &floors));
+        // Only the bands seen are named.
         parts.push(match (near, far) {
             (true, true) => "pink: task areas (solid), their 0.5 m surroundings (dashed) and 3 m backgrounds (dotted)".into(),
             (true, false) => "pink: task areas (solid) and their 0.5 m surroundings (dashed)".into(),
@@ -194,6 +195,70 @@ pub(crate) fn legend(rooms: &[PlanRoom], tasks: &[PlanTask]) -> String {
         });
     }
     parts.join("; ").replace("; \n", "\n")
+}
+
+/// Whether some of a band's edge `outline` (m) shows on a plan with `floors`: anywhere
+/// without floors, else inside a floor and off its walls (the bands are clipped to the
+/// floors, and one cut to the room runs along the walls, under them: the legend named "3 m
+/// backgrounds (dotted)" that no one could see).
+fn shows(outline: &[(f64, f64)], floors: &[&[(f64, f64)]]) -> bool {
+    if outline.len() < 2 || floors.is_empty() {
+        return outline.len() >= 2;
+    }
+    let n = outline.len();
+    let seen = |p: (f64, f64)| {
+        floors
+            .iter()
+            .any(|f| inside(p, f) && boundary_distance(p, f) > 0.005 * extent(f))
+    };
+    (0..n).any(|k| {
+        let (a, b) = (outline[k], outline[(k + 1) % n]);
+        (1..8)
+            .map(|j| j as f64 / 8.0)
+            .any(|t| seen((a.0 + (b.0 - a.0) * t, a.1 + (b.1 - a.1) * t)))
+    })
+}
+
+/// Whether `p` lies inside the polygon `f` (even–odd rule).
+fn inside(p: (f64, f64), f: &[(f64, f64)]) -> bool {
+    let mut odd = false;
+    for k in 0..f.len() {
+        let (a, b) = (f[k], f[(k + 1) % f.len()]);
+        if (a.1 > p.1) != (b.1 > p.1) && p.0 < a.0 + (p.1 - a.1) / (b.1 - a.1) * (b.0 - a.0) {
+            odd = !odd;
+        }
+    }
+    odd
+}
+
+/// The distance from `p` to the nearest edge of the polygon `f`, m.
+fn boundary_distance(p: (f64, f64), f: &[(f64, f64)]) -> f64 {
+    (0..f.len())
+        .map(|k| {
+            let (a, b) = (f[k], f[(k + 1) % f.len()]);
+            let (dx, dy) = (b.0 - a.0, b.1 - a.1);
+            let len2 = dx * dx + dy * dy;
+            let t = if len2 > 0.0 {
+                (((p.0 - a.0) * dx + (p.1 - a.1) * dy) / len2).clamp(0.0, 1.0)
+            } else {
+                0.0
+            };
+            (p.0 - a.0 - t * dx).hypot(p.1 - a.1 - t * dy)
+        })
+        .fold(f64::INFINITY, f64::min)
+}
+
+/// The larger side of the box around `f`, m.
+fn extent(f: &[(f64, f64)]) -> f64 {
+    let (mut lo, mut hi) = (
+        (f64::INFINITY, f64::INFINITY),
+        (f64::NEG_INFINITY, f64::NEG_INFINITY),
+    );
+    for &(u, v) in f {
+        lo = (lo.0.min(u), lo.1.min(v));
+        hi = (hi.0.max(u), hi.1.max(v));
+    }
+    (hi.0 - lo.0).max(hi.1 - lo.1)
 }
 
 /// The box (u0, v0, u1, v1), m, around `rooms`' floors and the rectangle [0, len1] ×
@@ -255,5 +320,27 @@ mod tests {
         assert!(!t.contains("backgrounds"), "{t}");
         let t = legend(&[], &[task(square(4.0))]);
         assert!(t.contains("and 3 m backgrounds (dotted)"), "{t}");
+    }
+
+    /// A background cut to the room runs along its walls, under them: not named. One that
+    /// stops inside the room is.
+    #[test]
+    fn a_background_along_the_walls_is_not_named() {
+        let square = |a: f64| vec![(-a, -a), (a, -a), (a, a), (-a, a)];
+        let room = PlanRoom {
+            floor: square(2.0),
+            openings: vec![],
+        };
+        let task = |background: Vec<(f64, f64)>| PlanTask {
+            label: "desk".into(),
+            area: square(0.5),
+            surrounding: square(1.0),
+            background,
+        };
+        let t = legend(std::slice::from_ref(&room), &[task(square(2.0))]);
+        assert!(!t.contains("backgrounds"), "{t}");
+        assert!(t.contains("0.5 m surroundings (dashed)"), "{t}");
+        let t = legend(&[room], &[task(square(1.5))]);
+        assert!(t.contains("3 m backgrounds (dotted)"), "{t}");
     }
 }

@@ -1,9 +1,10 @@
 //! Writing results: to stdout (documents, lines and streams) and to files, safely.
 //!
 //! - **stdout**: a reader that goes away (`illum … | head`) is not an error and is silent;
-//!   a *closed* stdout (`illum … >&-`, which the Rust runtime turns into `/dev/null`) is an
-//!   error, so that output is never lost with exit 0. [`Stream`] writes long outputs as they
-//!   are computed, in constant memory.
+//!   a *closed* stdout (`illum … >&-`, which the Rust runtime turns into `/dev/null` opened
+//!   read-write) gets a warning that the output is discarded, so it is never lost silently;
+//!   it cannot be told from Python's `subprocess.DEVNULL`, which must work, so it is not an
+//!   error. [`Stream`] writes long outputs as they are computed, in constant memory.
 //! - **files** ([`write_file`]): written whole or not at all, into a temporary `.NAME.PID.tmp`
 //!   beside the target, then renamed over it. An existing path (a dangling symbolic link
 //!   included) is replaced only with `force`, and a replaced file keeps its permissions. A
@@ -18,7 +19,10 @@
 //!   another's. The lock is the operating system's (`flock`), released when the process ends
 //!   however it ends; the empty lock file stays. [`write_set`] writes the set whole or not at
 //!   all: every temporary first, the renames only once all are written, so a full disk
-//!   leaves the previous set as it was.
+//!   leaves the previous set as it was. The set's files are recorded in `DIR/.illum.set`
+//!   (length and modification time of each); a file of the set's names that the record does
+//!   not hold as it is now — the user's own, or an illum file changed since — is replaced
+//!   only with `force` ([`check_set_files`]).
 
 use crate::error::{CliError, CliResult};
 use serde::Serialize;
@@ -29,6 +33,10 @@ use std::sync::{Mutex, OnceLock};
 
 /// The name of the lock file that [`lock_dir`] takes in a result directory.
 pub const LOCK_FILE: &str = ".illum.lock";
+
+/// The record of the files that `--out` sets wrote in a result directory
+/// ([`check_set_files`]): a line `LENGTH MTIME_NS NAME` per file.
+pub const SET_RECORD: &str = ".illum.set";
 
 /// Temporary files that exist right now; removed by the signal handler.
 static TEMPORARIES: Mutex<Vec<PathBuf>> = Mutex::new(Vec::new());
@@ -64,10 +72,11 @@ pub fn install_signal_cleanup() {
 
 // ─── stdout ───────────────────────────────────────────────────────────────────────────────
 
-/// Whether stdout was closed when the process started: the Rust runtime then opens
-/// `/dev/null` read-write in its place, which no shell redirection does (`>/dev/null` opens it
-/// write-only).
-fn stdout_closed() -> bool {
+/// Whether stdout may have been closed when the process started: the Rust runtime then
+/// opens `/dev/null` read-write in its place, which no shell redirection does (`>/dev/null`
+/// opens it write-only) — but Python's `subprocess.DEVNULL` does too, and the two cannot be
+/// told apart from inside the process.
+fn stdout_maybe_closed() -> bool {
     static CLOSED: OnceLock<bool> = OnceLock::new();
     *CLOSED.get_or_init(stdout_is_runtime_dev_null)
 }
@@ -87,10 +96,19 @@ fn stdout_is_runtime_dev_null() -> bool {
     false
 }
 
-fn closed_error() -> CliError {
-    CliError::input(
-        "cannot write to stdout: it is closed (redirect it to a file, or to /dev/null to discard the output)",
-    )
+/// Before the first write to a stdout that [`stdout_maybe_closed`]: a warning (once) that
+/// the output is discarded, which a closed stdout (`illum … >&-`, probably a mistake) would
+/// otherwise do silently; the command goes on and succeeds, as it must for
+/// `subprocess.DEVNULL` (it ended in exit 1).
+fn warn_if_discarded() {
+    static WARNED: OnceLock<()> = OnceLock::new();
+    if stdout_maybe_closed() {
+        WARNED.get_or_init(|| {
+            stderr_line!(
+                "illum: warning: stdout is /dev/null opened read-write (a closed stdout, or subprocess.DEVNULL): the output is discarded"
+            );
+        });
+    }
 }
 
 /// The result of writing to stdout: a reader that went away is success, other failures are
@@ -105,9 +123,7 @@ pub fn finish_stdout(r: io::Result<()>) -> CliResult {
 }
 
 fn write_all(bytes: &[u8]) -> CliResult {
-    if stdout_closed() {
-        return Err(closed_error());
-    }
+    warn_if_discarded();
     let mut out = io::stdout().lock();
     finish_stdout(out.write_all(bytes).and_then(|()| out.flush()))
 }
@@ -141,11 +157,9 @@ pub struct Stream {
 }
 
 impl Stream {
-    /// Opens stdout; an error when it is closed.
+    /// Opens stdout (a warning when it may be closed: [`warn_if_discarded`]).
     pub fn stdout() -> CliResult<Stream> {
-        if stdout_closed() {
-            return Err(closed_error());
-        }
+        warn_if_discarded();
         Ok(Stream {
             out: BufWriter::with_capacity(1 << 16, io::stdout().lock()),
         })
@@ -698,6 +712,68 @@ pub fn write_set_streamed(
     write_set_with(dir, files, streamed, inputs, &write_synced)
 }
 
+/// A regular file's length and modification time (ns since 1970): what [`SET_RECORD`] holds.
+fn stamp(path: &Path) -> Option<(u64, u128)> {
+    let m = fs::symlink_metadata(path).ok().filter(|m| m.is_file())?;
+    let t = m
+        .modified()
+        .ok()?
+        .duration_since(std::time::UNIX_EPOCH)
+        .ok()?;
+    Some((m.len(), t.as_nanos()))
+}
+
+/// The files [`SET_RECORD`] in `dir` holds, by name (none when it is missing or unreadable).
+fn recorded(dir: &Path) -> std::collections::HashMap<String, (u64, u128)> {
+    let text = fs::read_to_string(dir.join(SET_RECORD)).unwrap_or_default();
+    let entry = |l: &str| {
+        let mut it = l.splitn(3, ' ');
+        let len = it.next()?.parse().ok()?;
+        let time = it.next()?.parse().ok()?;
+        Some((it.next()?.to_string(), (len, time)))
+    };
+    text.lines().filter_map(entry).collect()
+}
+
+/// Refuses, before computing, what writing the set `names` into `dir` would refuse
+/// ([`check_output_file`]) and, without `force`, an existing file among them that no earlier
+/// run's set wrote as it is now (not in [`SET_RECORD`] with its length and modification
+/// time): a file of the user's that shares an output's name (a usage error, exit 2).
+pub fn check_set_files(dir: &Path, names: &[String], force: bool, inputs: &[&Path]) -> CliResult {
+    let record = recorded(dir);
+    for name in names {
+        let path = dir.join(name);
+        check_output_file(&path, true, inputs)?;
+        let ours = record.get(name).is_some_and(|s| stamp(&path) == Some(*s));
+        if !force && !ours && fs::symlink_metadata(&path).is_ok() {
+            return Err(CliError::usage(format!(
+                "{} exists and was not written by an earlier illum run into {} (or was changed since): pass --force to replace it, or give --out another directory",
+                path.display(),
+                dir.display()
+            )));
+        }
+    }
+    Ok(())
+}
+
+/// Records the files `names` in `dir` as they are now in [`SET_RECORD`], with the earlier
+/// entries whose files are unchanged.
+fn record_set(dir: &Path, names: &[String]) -> CliResult {
+    let mut record = recorded(dir);
+    record.retain(|n, s| stamp(&dir.join(n)) == Some(*s));
+    for n in names {
+        if let Some(s) = stamp(&dir.join(n)) {
+            record.insert(n.clone(), s);
+        }
+    }
+    let mut lines: Vec<String> = record
+        .iter()
+        .map(|(n, (len, time))| format!("{len} {time} {n}\n"))
+        .collect();
+    lines.sort();
+    write_file(&dir.join(SET_RECORD), lines.concat().as_bytes(), true, &[])
+}
+
 fn write_set_with(
     dir: &Path,
     files: &[(String, Vec<u8>)],
@@ -717,6 +793,7 @@ fn write_set_with(
     for s in streamed {
         staged.push(s.finish(inputs)?);
     }
+    let names: Vec<String> = staged.iter().map(|(_, path)| file_name(path)).collect();
     for (k, (tmp, path)) in staged.into_iter().enumerate() {
         commit(tmp, &path).map_err(|e| {
             CliError::input(format!(
@@ -725,7 +802,7 @@ fn write_set_with(
             ))
         })?;
     }
-    Ok(())
+    record_set(dir, &names)
 }
 
 /// A file written piece by piece, whole or not at all (the annual command's hourly

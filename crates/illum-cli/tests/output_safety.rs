@@ -109,20 +109,27 @@ fn a_sun_position_series_streams_in_constant_memory_and_stops_at_a_closed_pipe()
     );
 }
 
+/// A stdout that is /dev/null opened read-write — a closed one (`>&-`, the runtime puts
+/// that in its place) or Python's `subprocess.DEVNULL` (`<>/dev/null` here), which cannot
+/// be told apart — discards the output with a warning and succeeds: DEVNULL gave exit 1.
+/// A shell's write-only `>/dev/null` gives no warning.
 #[test]
-fn a_closed_stdout_is_an_error_and_dev_null_is_not() {
-    let closed = Command::new("sh")
-        .arg("-c")
-        .arg("exec \"$0\" units >&-")
-        .arg(BIN)
-        .output()
-        .unwrap();
-    assert_eq!(closed.status.code(), Some(1));
-    assert!(
-        stderr(&closed).contains("cannot write to stdout: it is closed"),
-        "{}",
-        stderr(&closed)
-    );
+fn a_read_write_dev_null_stdout_warns_and_succeeds() {
+    for how in ["exec \"$0\" units >&-", "exec \"$0\" units 1<>/dev/null"] {
+        let o = Command::new("sh")
+            .arg("-c")
+            .arg(how)
+            .arg(BIN)
+            .output()
+            .unwrap();
+        assert!(o.status.success(), "{how}: {}", stderr(&o));
+        let e = stderr(&o);
+        assert_eq!(
+            e.matches("the output is discarded").count(),
+            1,
+            "{how}: {e}"
+        );
+    }
     let null = Command::new("sh")
         .arg("-c")
         .arg("exec \"$0\" units >/dev/null")
@@ -130,6 +137,7 @@ fn a_closed_stdout_is_an_error_and_dev_null_is_not() {
         .output()
         .unwrap();
     assert!(null.status.success(), "{}", stderr(&null));
+    assert!(stderr(&null).is_empty(), "{}", stderr(&null));
 }
 
 #[test]
@@ -326,4 +334,98 @@ fn a_second_run_into_the_same_out_directory_waits_for_the_first() {
     let status = child.wait().unwrap();
     assert!(status.success(), "{rest}");
     assert!(out.join("results.json").exists());
+}
+
+/// A file of the user's in `--out DIR` that shares an output's name is refused without
+/// `--force` (it was replaced: docs/cli.md called `--out` the exception to `--force`),
+/// before computing, and left as it was; the files an earlier run wrote are replaced
+/// without `--force`, also after `--force` replaced the user's; a set file changed since
+/// illum wrote it counts as the user's.
+#[test]
+fn a_users_file_in_an_out_directory_needs_force() {
+    let d = tmpdir("own-file");
+    let scene = d.join("s.toml");
+    std::fs::write(
+        &scene,
+        "[[light]]\ntype = \"point\"\nposition = [0, 0, 2]\nintensity_cd = 100\n[[grid]]\nname = \"wp\"\ncorner = [-1, -1, 0]\nedge1 = [2, 0, 0]\nedge2 = [0, 2, 0]\npoints = [2, 2]\n",
+    )
+    .unwrap();
+    let (scene, out) = (scene.to_str().unwrap(), d.join("out"));
+    std::fs::create_dir_all(&out).unwrap();
+    std::fs::write(out.join("wp.csv"), "my own data\n").unwrap();
+    let run = |extra: &[&str]| {
+        let mut args = vec!["calc", scene, "--quiet", "--out", out.to_str().unwrap()];
+        args.extend(extra);
+        illum(&args)
+    };
+    let o = run(&[]);
+    assert_eq!(o.status.code(), Some(2), "{}", stderr(&o));
+    assert!(
+        stderr(&o).contains("wp.csv exists and was not written by an earlier illum run"),
+        "{}",
+        stderr(&o)
+    );
+    assert_eq!(stdout(&o), "", "refused before computing");
+    assert_eq!(
+        std::fs::read_to_string(out.join("wp.csv")).unwrap(),
+        "my own data\n"
+    );
+    assert!(run(&["--force"]).status.success());
+    assert!(std::fs::read_to_string(out.join("wp.csv"))
+        .unwrap()
+        .starts_with("# wp"));
+    let again = run(&[]);
+    assert!(again.status.success(), "{}", stderr(&again));
+    std::fs::write(out.join("wp.csv"), "edited\n").unwrap();
+    assert_eq!(run(&[]).status.code(), Some(2));
+}
+
+/// A grid named literally as another's fallback keeps its name: `会议室` and `grid` give
+/// `grid_.csv` and `grid.csv` (the CJK grid took `grid`, the grid named "grid" `grid_`).
+#[test]
+fn a_fallback_file_name_does_not_take_a_grids_own_name() {
+    let d = tmpdir("fallback");
+    let scene = d.join("s.toml");
+    let grid = |name: &str| {
+        format!("[[grid]]\nname = \"{name}\"\ncorner = [-1, -1, 0]\nedge1 = [2, 0, 0]\nedge2 = [0, 2, 0]\npoints = [2, 2]\n")
+    };
+    let text = format!(
+        "[[light]]\ntype = \"point\"\nposition = [0, 0, 2]\nintensity_cd = 100\n{}{}",
+        grid("会议室"),
+        grid("grid")
+    );
+    std::fs::write(&scene, text).unwrap();
+    let out = d.join("out");
+    let o = illum(&[
+        "calc",
+        scene.to_str().unwrap(),
+        "--quiet",
+        "--out",
+        out.to_str().unwrap(),
+    ]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let first = |f: &str| {
+        std::fs::read_to_string(out.join(f))
+            .unwrap()
+            .lines()
+            .next()
+            .unwrap()
+            .to_string()
+    };
+    assert!(
+        first("grid.csv").starts_with("# grid ("),
+        "{}",
+        first("grid.csv")
+    );
+    assert!(
+        first("grid_.csv").starts_with("# 会议室 ("),
+        "{}",
+        first("grid_.csv")
+    );
+    assert!(
+        stderr(&o).contains("grid '会议室' → grid_.csv"),
+        "{}",
+        stderr(&o)
+    );
+    assert!(!stderr(&o).contains("grid 'grid' →"), "{}", stderr(&o));
 }

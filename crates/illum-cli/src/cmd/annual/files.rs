@@ -5,7 +5,7 @@
 //! and `hours.csv` naming their columns.
 
 use super::summary::{fixed, partial_year};
-use crate::cmd::calc::files::{file_name, oriented, outlines};
+use crate::cmd::calc::files::{oriented, outlines};
 use crate::error::{CliError, CliResult};
 use crate::output::{self, Streamed};
 use illum::annual::{AnnualPrepared, AnnualResults, Hourly, SensorMetrics};
@@ -135,24 +135,14 @@ fn ase_mark(kept: &[f64], o: &illum::annual::Options) -> (String, String) {
 
 /// Each grid's and point's base file name (unique without case; not "hours" or "hourly").
 fn base_names(scene: &Scene) -> Vec<String> {
-    let mut used: HashSet<String> = ["hours", "hourly", "direct_sun", "results"]
+    let used: HashSet<String> = ["hours", "hourly", "direct_sun", "results"]
         .into_iter()
         .map(String::from)
         .collect();
-    let names = scene
-        .grids
-        .iter()
-        .map(|g| g.name.as_str())
-        .chain(scene.points.iter().map(|p| p.name.as_str()));
-    names
-        .map(|n| {
-            let mut base = file_name(n);
-            while !used.insert(base.to_lowercase()) {
-                base.push('_');
-            }
-            base
-        })
-        .collect()
+    let grids = scene.grids.iter().map(|g| ("grid", g.name.as_str()));
+    let points = scene.points.iter().map(|p| ("point", p.name.as_str()));
+    let names: Vec<(&str, &str)> = grids.chain(points).collect();
+    crate::cmd::calc::files::unique_bases(&names, used)
 }
 
 /// [`crate::cmd::calc::files::renamed_warning`] for `illum annual --out`'s grids and points.

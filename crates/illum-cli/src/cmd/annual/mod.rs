@@ -36,7 +36,8 @@ pub struct AnnualArgs {
     /// No progress bar.
     #[arg(long, short)]
     pub quiet: bool,
-    /// Replace an existing --json FILE.
+    /// Replace an existing --json FILE, and files in --out DIR named like the set's that no
+    /// earlier illum run wrote there.
     #[arg(long)]
     pub force: bool,
 }
@@ -77,9 +78,7 @@ pub fn run(a: &AnnualArgs) -> CliResult {
         output::check_output_dir(dir, &inputs)?;
         if dir.is_dir() {
             let names = files::out_file_names(&scene);
-            for name in &names {
-                output::check_output_file(&dir.join(name), true, &inputs)?;
-            }
+            output::check_set_files(dir, &names, a.force, &inputs)?;
             let stale = output::stale_files(dir, &names, &output::is_any_set_file);
             stale_warning = output::stale_warning(dir, &stale);
             if let Some(w) = &stale_warning {

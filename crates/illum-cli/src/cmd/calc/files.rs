@@ -9,7 +9,7 @@ use illum::geometry::{convex_hull_2d, DVec3};
 use illum::illuminance::CalcGrid;
 use illum::light::{DiskLight, Light, SphereLight};
 use illum::scene::Scene;
-use illum::units::{format_fixed, format_number};
+use illum::units::{format_fixed, format_fixed_like, format_number};
 use illum_plot::contour::{
     false_colour_svg, isolux_svg, rotate_quarter, surfaces_svg, Axis, Field, PlanMarker, PlanRoom,
     PlanTask, SurfaceScale, DF_LEVELS_PERCENT,
@@ -224,7 +224,8 @@ fn tasks_on(scene: &Scene, g: &CalcGrid) -> Vec<PlanTask> {
 }
 
 /// A grid's name as a file name: characters other than letters, digits, `-` and `_` become
-/// `_`.
+/// `_`, leading and trailing ones dropped; empty for a name with no ASCII letter or digit
+/// ([`unique_bases`] names its files after its kind).
 pub(crate) fn file_name(name: &str) -> String {
     let s: String = name
         .chars()
@@ -236,12 +237,33 @@ pub(crate) fn file_name(name: &str) -> String {
             }
         })
         .collect();
-    let s = s.trim_matches('_').to_string();
-    if s.is_empty() {
-        "grid".into()
-    } else {
-        s
+    s.trim_matches('_').to_string()
+}
+
+/// Unique base file names (compared without case, none of `used`) for `names`, (kind,
+/// name) pairs: each its own name made safe ([`file_name`]) where no earlier one took it,
+/// then the others — a name with no ASCII letter or digit as its kind (`grid`, `point`), a
+/// name another has too — with `_` added until unique. A name a grid has literally is never
+/// taken by another's fallback (a CJK-named grid was `grid`, a grid named "grid" `grid_`).
+pub(crate) fn unique_bases(names: &[(&str, &str)], mut used: HashSet<String>) -> Vec<String> {
+    let own: Vec<String> = names.iter().map(|(_, n)| file_name(n)).collect();
+    let mut bases: Vec<Option<String>> = own
+        .iter()
+        .map(|b| (!b.is_empty() && used.insert(b.to_lowercase())).then(|| b.clone()))
+        .collect();
+    for (k, base) in bases.iter_mut().enumerate() {
+        if base.is_none() {
+            let mut b = own[k].clone();
+            if b.is_empty() {
+                b = names[k].0.to_string();
+            }
+            while !used.insert(b.to_lowercase()) {
+                b.push('_');
+            }
+            *base = Some(b);
+        }
     }
+    bases.into_iter().flatten().collect()
 }
 
 /// The warning for the grids (or points) whose files are not named after their own name
@@ -263,7 +285,7 @@ pub(crate) fn renamed_warning(
         .collect();
     (!renamed.is_empty()).then(|| {
         format!(
-            "file names: {} (a name with no ASCII letter or digit is written as \"grid\", and a name another one's files already have gets a \"_\" added; see docs/cli.md)",
+            "file names: {} (a name with no ASCII letter or digit is written as its kind, \"grid\" or \"point\", and a name another one's files already have gets a \"_\" added; see docs/cli.md)",
             renamed.join(", ")
         )
     })
@@ -330,17 +352,12 @@ fn base_names(scene: &Scene, surfaces: bool) -> Vec<String> {
     if surfaces {
         used.insert(SURFACES.to_string());
     }
-    scene
+    let names: Vec<(&str, &str)> = scene
         .grids
         .iter()
-        .map(|g| {
-            let mut base = file_name(&g.name);
-            while !used.insert(base.to_lowercase()) {
-                base.push('_');
-            }
-            base
-        })
-        .collect()
+        .map(|g| ("grid", g.name.as_str()))
+        .collect();
+    unique_bases(&names, used)
 }
 
 /// The names of the files `--out` writes (with the surfaces picture when `surfaces`).
@@ -456,8 +473,8 @@ fn shown(g: &CalcGrid, r: &GridResults, unit: &str) -> (Vec<f64>, String, String
             format!(
                 "{} — Eavg {} {unit}, Emin {}, Emax {}, U0 {:.2}, Ud {:.2}",
                 g.name,
-                format_fixed(s.mean, 0),
-                format_fixed(s.min, 0),
+                format_fixed_like(s.mean, 0, s.max),
+                format_fixed_like(s.min, 0, s.max),
                 format_fixed(s.max, 0),
                 s.u0,
                 s.ud

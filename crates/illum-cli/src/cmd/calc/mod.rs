@@ -36,13 +36,25 @@ pub struct CalcArgs {
     /// No progress bar.
     #[arg(long, short)]
     pub quiet: bool,
-    /// Replace an existing --json FILE.
+    /// Replace an existing --json FILE, and files in --out DIR named like the set's that no
+    /// earlier illum run wrote there.
     #[arg(long)]
     pub force: bool,
 }
 
-fn calc_error(e: CalcError) -> CliError {
-    CliError::input(e)
+/// A calculation's error as the CLI prints it: one about a result's value names the scene
+/// file first (`office.toml: grid 'g': a value is not finite: …`), as a scene's input
+/// errors do.
+pub(crate) fn calc_error(scene: &Path, e: CalcError) -> CliError {
+    match e {
+        CalcError::NotFinite { .. }
+        | CalcError::PointNotFinite { .. }
+        | CalcError::ValueNotFinite { .. } => {
+            let path = illum::io::printable(&scene.display().to_string()).into_owned();
+            CliError::input(format!("{path}: {e}"))
+        }
+        e => CliError::input(e),
+    }
 }
 
 /// The `--surface-scale` value (clap has checked it).
@@ -79,9 +91,7 @@ pub fn run(a: &CalcArgs) -> CliResult {
         output::check_output_dir(dir, &inputs)?;
         if dir.is_dir() {
             let names = files::out_file_names(&scene, scene.interreflection());
-            for name in &names {
-                output::check_output_file(&dir.join(name), true, &inputs)?;
-            }
+            output::check_set_files(dir, &names, a.force, &inputs)?;
             let stale = output::stale_files(dir, &names, &output::is_any_set_file);
             stale_warning = output::stale_warning(dir, &stale);
             if let Some(w) = &stale_warning {
@@ -103,7 +113,7 @@ pub fn run(a: &CalcArgs) -> CliResult {
         calc::run_prepared(&scene, &prepared, &bar).map(|results| (prepared, results))
     });
     bar.finish();
-    let (prepared, mut results) = computed.map_err(calc_error)?;
+    let (prepared, mut results) = computed.map_err(|e| calc_error(&a.scene, e))?;
     results.warnings.extend(stale_warning);
     results.warnings.extend(renamed);
     // The document is formatted only when something writes it (formatting a large grid's

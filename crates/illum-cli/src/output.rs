@@ -948,7 +948,9 @@ mod tests {
             .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
             .collect();
         names.sort();
-        assert_eq!(names, ["a.csv", "b.svg", "c.png"]);
+        // The first set's record stays too (the failed set recorded nothing).
+        assert_eq!(names, [SET_RECORD, "a.csv", "b.svg", "c.png"]);
+        assert_eq!(recorded(&d).len(), 3);
         for (n, bytes) in set("old") {
             assert_eq!(fs::read(d.join(&n)).unwrap(), bytes, "{n}");
         }

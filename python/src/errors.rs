@@ -16,7 +16,11 @@ pub fn input_error(path: &Path, line: usize, field: &str, message: &str) -> PyEr
             "{path}:{l}: {}: {message}",
             field.as_deref().unwrap_or("file")
         ),
-        None => format!("{path}: {}: {message}", field.as_deref().unwrap_or("file")),
+        // The whole file: `path: message`, as `illum::io::FileError` reads.
+        None => match field.as_deref() {
+            Some(f) if f != "file" => format!("{path}: {f}: {message}"),
+            _ => format!("{path}: {message}"),
+        },
     };
     Python::attach(|py| {
         let made = py

@@ -2,9 +2,9 @@
 //! function) and [`AnnualPrepared::illuminance`] (per sensor: coefficients, then every hour).
 
 use super::coefficients::{patch_direct, rule_points, sky_and_ground, Fragmented, SunNodes};
-use super::hours::{fill_indirect_sky, hours, Hour, Layout, LitHour, Multipliers};
+use super::hours::{hours, Hour, Layout, LitHour, RowPlan};
 use super::options::AnnualOptions;
-use super::product::{Block, HourGroups};
+use super::product::{Block, HourGroups, Union};
 use crate::illuminance::Receiver;
 use crate::progress::{Cancelled, Progress};
 use crate::radiosity::{RadiosityError, Transfer};
@@ -15,9 +15,14 @@ use glam::DVec3;
 use rayon::prelude::*;
 use std::ops::Range;
 
-/// Sensors per block of the hourly product (their coefficient rows stay in cache while each
-/// hour's multipliers are read once for all of them).
+/// Sensors per block of the hourly product (their coefficient rows stay in cache while a
+/// task's hours go through them).
 const BLOCK: usize = 16;
+
+/// Lit hours per parallel task of the hourly product: their compact multiplier rows are
+/// assembled together, then every block of sensors goes through all of them (a block's rows
+/// and the hours' rows both stay in cache).
+const HOURS_PER_TASK: usize = 32;
 
 /// Most values (sensors × daylit hours, f64) that [`AnnualPrepared::direct_sun_counts`]
 /// keeps for [`AnnualPrepared::illuminance`], all shading groups together (32 MiB; 945
@@ -111,8 +116,6 @@ pub struct AnnualPrepared {
     layout: Layout,
     hours: Vec<Hour>,
     lit: Vec<LitHour>,
-    /// The lit hours' multipliers of the coefficients.
-    multipliers: Multipliers,
     indirect: Option<Indirect>,
     options: AnnualOptions,
     quantity: Quantity,
@@ -203,7 +206,7 @@ pub fn prepare(
     let occ = scene.occluders();
     // The hours (SPA, Perez skies) and the room's form factors and LU factors are
     // independent: computed at the same time (the LU's serial part overlaps the hours).
-    let ((hours, lit, multipliers, tally), transfer) = rayon::join(
+    let ((hours, lit, tally), transfer) = rayon::join(
         || hours(weather, options, scene.quantity, &layout),
         || room_transfer(scene, occ.as_ref(), progress),
     );
@@ -230,7 +233,6 @@ pub fn prepare(
         layout,
         hours,
         lit,
-        multipliers,
         indirect: None,
         options: *options,
         quantity: scene.quantity,
@@ -239,21 +241,7 @@ pub fn prepare(
         weather_summary,
     };
     if let Some(t) = transfer {
-        let indirect = prepared.solve_basis(t, progress)?;
-        let ki = prepared.layout.indirect.len();
-        let live: Vec<usize> = indirect
-            .columns
-            .iter()
-            .copied()
-            .filter(|&k| k < ki)
-            .collect();
-        fill_indirect_sky(
-            &prepared.lit,
-            &mut prepared.multipliers,
-            &prepared.layout,
-            &live,
-        );
-        prepared.indirect = Some(indirect);
+        prepared.indirect = Some(prepared.solve_basis(t, progress)?);
     }
     Ok(prepared)
 }
@@ -518,6 +506,15 @@ impl AnnualPrepared {
         Ok(c)
     }
 
+    /// The indirect grid's live nodes (ascending indices into its directions): those some
+    /// patch sees, the only ones whose coefficients are not +0; none without interreflection.
+    fn live_indirect_sky(&self) -> Vec<usize> {
+        let ki = self.layout.indirect.len();
+        self.indirect.as_ref().map_or(Vec::new(), |ind| {
+            ind.columns.iter().copied().filter(|&k| k < ki).collect()
+        })
+    }
+
     /// The hourly illuminance of the sensors in `range` (every record of the weather file
     /// a column; dark hours 0), with the direct sun's part. The same sensor gives the same
     /// bits in any range.
@@ -535,21 +532,28 @@ impl AnnualPrepared {
         }
         let nh = self.hours.len();
         progress.add_work(range.len() as u64);
+        let mut blocks = self.blocks(range.clone(), progress)?;
+        let union = Union::of(&mut blocks);
+        let kept = self.take_sun(range.clone());
         let mut total = vec![0.0f32; range.len() * nh];
         let mut direct_sun = vec![0.0f32; range.len() * nh];
-        let chunk = (BLOCK * nh).max(1);
-        total
-            .par_chunks_mut(chunk)
-            .zip(direct_sun.par_chunks_mut(chunk))
+        let run = Run {
+            blocks: &blocks,
+            plan: RowPlan::new(&self.layout, &self.live_indirect_sky(), &union),
+            sensors: &self.sensors[range.clone()],
+            kept: &kept,
+        };
+        let tasks = self.lit.chunks(HOURS_PER_TASK).collect::<Vec<_>>();
+        let pieces = pieces(&mut total, &mut direct_sun, nh, &tasks);
+        pieces
+            .into_par_iter()
+            .zip(tasks)
             .enumerate()
-            .try_for_each(|(b, (t, d))| {
+            .try_for_each(|(t, (out, hours))| {
                 if progress.cancelled() {
                     return Err(AnnualError::Cancelled(Cancelled));
                 }
-                let first = range.start + b * BLOCK;
-                let sensors = first..first + t.len() / nh.max(1);
-                self.block_hours(sensors.clone(), t, d)?;
-                progress.tick(sensors.len() as u64);
+                self.hours_of_run(&run, t * HOURS_PER_TASK, hours, out);
                 Ok(())
             })?;
         Ok(Hourly {
@@ -560,38 +564,67 @@ impl AnnualPrepared {
         })
     }
 
-    /// The hours of a block of sensors into `total` and `sun` (row-major by sensor, every
-    /// record a column): the coefficient rows, then each lit hour's multipliers once for all.
-    fn block_hours(
+    /// The coefficient rows of the sensors in `range`, by blocks of [`BLOCK`], in parallel.
+    fn blocks(
         &self,
         range: Range<usize>,
-        total: &mut [f32],
-        sun: &mut [f32],
-    ) -> Result<(), Fragmented> {
-        let nh = self.hours.len();
-        let kept = self.take_sun(range.clone());
-        let sensors = &self.sensors[range];
-        let rows = sensors
+        progress: &dyn Progress,
+    ) -> Result<Vec<Block>, AnnualError> {
+        let firsts: Vec<usize> = range.clone().step_by(BLOCK).collect();
+        firsts
+            .par_iter()
+            .map(|&first| {
+                if progress.cancelled() {
+                    return Err(AnnualError::Cancelled(Cancelled));
+                }
+                let sensors = &self.sensors[first..(first + BLOCK).min(range.end)];
+                let rows = sensors
+                    .iter()
+                    .map(|r| self.coefficients(r))
+                    .collect::<Result<Vec<_>, _>>()?;
+                progress.tick(sensors.len() as u64);
+                Ok(Block::new(&rows))
+            })
+            .collect()
+    }
+
+    /// The lit hours `hours` (the first of them `lit[first]`) of every sensor of the run into
+    /// `out` (per sensor, its total's and its direct sun's pieces of the records from the
+    /// first hour's on, [`pieces`]): the hours' compact multipliers, then every block
+    /// through all of them.
+    fn hours_of_run(&self, run: &Run, first: usize, hours: &[LitHour], out: Pieces) {
+        let r0 = if first == 0 { 0 } else { hours[0].record };
+        let (mut rel, mut live) = (Vec::new(), Vec::new());
+        let rows: Vec<(Vec<f64>, Vec<bool>)> = hours
             .iter()
-            .map(|r| self.coefficients(r))
-            .collect::<Result<Vec<_>, _>>()?;
-        let block = Block::new(&rows);
+            .map(|h| {
+                let mut row = Vec::new();
+                run.plan.fill(h, &self.layout, &mut rel, &mut row);
+                Union::live_groups(&row, &mut live);
+                (row, live.clone())
+            })
+            .collect();
         let mut groups = HourGroups::default();
-        let mut dots = vec![0.0; sensors.len()];
-        for (i, h) in self.lit.iter().enumerate() {
-            let m = self.multipliers.row(h.record);
-            block.select(m, &h.sun_multipliers, &mut groups);
-            block.dots(m, &groups, &mut dots);
-            for (s, r) in sensors.iter().enumerate() {
-                let direct = match &kept[s] {
-                    Some(row) => row[i],
-                    None => self.sun_at(h, r),
-                };
-                total[s * nh + h.record] = (dots[s] + direct) as f32;
-                sun[s * nh + h.record] = direct as f32;
+        let mut dots = [0.0; BLOCK];
+        let mut rest = out.into_iter();
+        for (b, block) in run.blocks.iter().enumerate() {
+            let dots = &mut dots[..block.rows()];
+            let mut mine: Vec<_> = rest.by_ref().take(block.rows()).collect();
+            for (i, (h, (row, live))) in hours.iter().zip(&rows).enumerate() {
+                block.select(live, &mut groups);
+                block.dots(row, &groups, dots);
+                let at = h.record - r0;
+                for (s, (d, (t, sun))) in dots.iter().zip(mine.iter_mut()).enumerate() {
+                    let s = b * BLOCK + s;
+                    let direct = match &run.kept[s] {
+                        Some(row) => row[first + i],
+                        None => self.sun_at(h, &run.sensors[s]),
+                    };
+                    t[at] = (d + direct) as f32;
+                    sun[at] = direct as f32;
+                }
             }
         }
-        Ok(())
     }
 
     /// The direct sun of the lit hour `h` on a receiver ([`AnnualPrepared::sun_direct`]; 0
@@ -705,4 +738,46 @@ impl AnnualPrepared {
             .map(|s| kept.get_mut(s).and_then(Option::take))
             .collect()
     }
+}
+
+/// What every task of a run's hourly product shares ([`AnnualPrepared::illuminance`]).
+struct Run<'a> {
+    blocks: &'a [Block],
+    plan: RowPlan<'a>,
+    /// The run's sensors.
+    sensors: &'a [Receiver],
+    /// Per sensor of the run, its kept direct sun of every lit hour, if any.
+    kept: &'a [Option<Vec<f64>>],
+}
+
+/// A task's share of the hourly matrices: per sensor of the run, its total's and its direct
+/// sun's values of a run of records.
+type Pieces<'a> = Vec<(&'a mut [f32], &'a mut [f32])>;
+
+/// The hourly matrices `total` and `sun` (rows of `nh` records) cut for the tasks of lit
+/// hours `tasks`: task t gets, of every row, the records from its first hour's on (from 0
+/// for the first task) to the next task's first hour's (to the end for the last).
+fn pieces<'a>(
+    total: &'a mut [f32],
+    sun: &'a mut [f32],
+    nh: usize,
+    tasks: &[&[LitHour]],
+) -> Vec<Pieces<'a>> {
+    let ends: Vec<usize> = tasks
+        .iter()
+        .skip(1)
+        .map(|t| t[0].record)
+        .chain(std::iter::once(nh))
+        .collect();
+    let mut out: Vec<Pieces<'a>> = tasks.iter().map(|_| Vec::new()).collect();
+    for (t, s) in total.chunks_mut(nh.max(1)).zip(sun.chunks_mut(nh.max(1))) {
+        let (mut t, mut s, mut at) = (t, s, 0);
+        for (task, &end) in out.iter_mut().zip(&ends) {
+            let (a, rest_t) = std::mem::take(&mut t).split_at_mut(end - at);
+            let (b, rest_s) = std::mem::take(&mut s).split_at_mut(end - at);
+            task.push((a, b));
+            (t, s, at) = (rest_t, rest_s, end);
+        }
+    }
+    out
 }

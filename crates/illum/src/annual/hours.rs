@@ -4,6 +4,7 @@
 
 use super::coefficients::SunNodes;
 use super::options::{AnnualOptions, EfficacySource};
+use super::product::Union;
 use super::sky_grid::SkyGrid;
 use crate::light::SunLight;
 use crate::scene::Quantity;
@@ -75,29 +76,13 @@ pub(super) struct HourTally {
     pub no_inversion: usize,
 }
 
-/// What multiplies the coefficients in each lit hour ([`multipliers`]) up to the indirect
-/// sun's nodes: one row of `Layout::indirect_sun` values per record of the weather file, in
-/// one allocation (the rows of the dark records are never written, so their pages are never
-/// touched).
-pub(super) struct Multipliers {
-    width: usize,
-    values: Vec<f64>,
-}
-
-impl Multipliers {
-    /// The row of the record `record`.
-    pub(super) fn row(&self, record: usize) -> &[f64] {
-        &self.values[record * self.width..(record + 1) * self.width]
-    }
-}
-
-/// The hours of `weather`, its daylit ones and their multipliers.
+/// The hours of `weather`, its daylit ones (with their skies scaled) and the tally.
 pub(super) fn hours(
     weather: &Weather,
     opt: &AnnualOptions,
     quantity: Quantity,
     layout: &Layout,
-) -> (Vec<Hour>, Vec<LitHour>, Multipliers, HourTally) {
+) -> (Vec<Hour>, Vec<LitHour>, HourTally) {
     let s = &weather.site;
     let site = spa::Site {
         elevation_m: s.elevation_m,
@@ -111,28 +96,24 @@ pub(super) fn hours(
         normal: DVec3::Z,
     };
     let horizontal = Horizontal {
-        dirs: opt.sky.directions(),
+        dirs: layout.direct_dirs.clone(),
         coefficients: super::daylight_coefficients(None, &opt.sky, &up, usize::MAX)
             .map(|c| c.sky)
             .unwrap_or_default(),
     };
-    // Records in parallel (SPA, the Perez sky and its scaling), each with its own tally and
-    // its row of the multipliers.
-    let width = layout.indirect_sun;
-    let mut values = vec![0.0; weather.records.len() * width];
+    // Records in parallel (SPA, the Perez sky and its scaling), each with its own tally.
     let per: Vec<(Hour, Option<LitHour>, HourTally)> = weather
         .records
         .par_iter()
-        .zip(values.par_chunks_mut(width.max(1)))
         .enumerate()
-        .map(|(i, (r, row))| {
+        .map(|(i, r)| {
             let lit = LitContext {
                 opt,
                 quantity,
                 horizontal: &horizontal,
                 layout,
             };
-            record_hour(r, i, &site, s.time_zone_h, &lit, row)
+            record_hour(r, i, &site, s.time_zone_h, &lit)
         })
         .collect();
     let mut all = Vec::with_capacity(per.len());
@@ -147,18 +128,16 @@ pub(super) fn hours(
         all.push(hour);
         lit.extend(l);
     }
-    (all, lit, Multipliers { width, values }, tally)
+    (all, lit, tally)
 }
 
-/// One record: its hour, its light when daylit (its multipliers into `row`), and what it
-/// adds to the tally.
+/// One record: its hour, its light when daylit, and what it adds to the tally.
 fn record_hour(
     r: &HourRecord,
     i: usize,
     site: &spa::Site,
     time_zone_h: f64,
     cx: &LitContext,
-    row: &mut [f64],
 ) -> (Hour, Option<LitHour>, HourTally) {
     let opt = cx.opt;
     let mut tally = HourTally::default();
@@ -178,7 +157,7 @@ fn record_hour(
     };
     let mut lit = None;
     if pos.elevation_deg > 0.0 {
-        if let Some((l, dh)) = lit_hour(r, i, &pos, cx, &mut tally, row) {
+        if let Some((l, dh)) = lit_hour(r, i, &pos, cx, &mut tally) {
             hour.direct_normal = l.sun.as_ref().map_or(0.0, |s| s.normal_illuminance());
             hour.diffuse_horizontal = dh;
             lit = Some(l);
@@ -239,9 +218,7 @@ struct Horizontal {
 
 impl Horizontal {
     /// `shape` scaled to the horizontal illuminance `e` on the grid, if it has a usable
-    /// distribution, with its luminance at the grid's nodes in `at_nodes` (the nodes'
-    /// relative luminances are computed once, for the scale and the values; unscaled when
-    /// unusable).
+    /// distribution (`at_nodes` a buffer for its relative luminances at the grid's nodes).
     fn scaled(&self, shape: Sky, e: f64, at_nodes: &mut Vec<f64>) -> Option<Sky> {
         shape.relative_luminances(&self.dirs, at_nodes);
         let unit: f64 = at_nodes
@@ -250,11 +227,7 @@ impl Horizontal {
             .map(|(l, c)| l * c)
             .sum();
         let usable = shape.relative_luminance(DVec3::Z) > 0.0 && unit > 0.0 && unit.is_finite();
-        usable.then(|| {
-            let lz = e / unit;
-            at_nodes.iter_mut().for_each(|l| *l *= lz);
-            shape.with_zenith_luminance(lz)
-        })
+        usable.then(|| shape.with_zenith_luminance(e / unit))
     }
 }
 
@@ -299,14 +272,13 @@ fn tally_inversion(
     false
 }
 
-/// The light of a daylit record and its diffuse horizontal value, its multipliers into `row`.
+/// The light of a daylit record and its diffuse horizontal value.
 fn lit_hour(
     r: &HourRecord,
     record: usize,
     pos: &spa::SolarPosition,
     cx: &LitContext,
     tally: &mut HourTally,
-    row: &mut [f64],
 ) -> Option<(LitHour, f64)> {
     let (opt, quantity, horizontal, layout) = (cx.opt, cx.quantity, cx.horizontal, cx.layout);
     let zenith = pos.apparent_zenith_deg;
@@ -324,9 +296,8 @@ fn lit_hour(
     let to_sun = crate::sun_sky::sky::direction(zenith, pos.azimuth_deg);
     let half = HALF_ANGLE_1AU_DEG / pos.distance_au;
     let sun = (dn > 0.0).then(|| SunLight::new(to_sun, half, dn));
-    // The direct grid's node luminances go straight into the hour's multipliers (a buffer
-    // per thread, copied into the hour's row).
-    let mut m = HOUR_MULTIPLIERS.take();
+    // The direct grid's relative luminances, for the scale (a buffer per thread).
+    let mut m = NODE_LUMINANCES.take();
     m.clear();
     let sky = (dh > 0.0).then(|| {
         let i0 = r
@@ -340,11 +311,7 @@ fn lit_hour(
         perez.unwrap_or_else(|| {
             tally.overcast_fallback += 1;
             let shape = Sky::new(SkyModel::CieOvercast, zenith, pos.azimuth_deg);
-            horizontal.scaled(shape, dh, &mut m).unwrap_or_else(|| {
-                m.clear();
-                m.extend(horizontal.dirs.iter().map(|w| shape.luminance(*w)));
-                shape
-            })
+            horizontal.scaled(shape, dh, &mut m).unwrap_or(shape)
         })
     });
     let global = dh + dn * to_sun.z.max(0.0);
@@ -355,33 +322,22 @@ fn lit_hour(
         ground_luminance: opt.ground_reflectance * global / PI,
         sun_multipliers: Vec::new(),
     };
-    lit.sun_multipliers = multipliers(&lit, layout, &mut m);
-    row.copy_from_slice(&m);
-    HOUR_MULTIPLIERS.set(m);
+    lit.sun_multipliers = sun_multipliers(&lit, layout);
+    NODE_LUMINANCES.set(m);
     let dh = if lit.sky.is_some() { dh } else { 0.0 };
     Some((lit, dh))
 }
 
 thread_local! {
-    /// The multipliers of the hour being computed (one buffer per thread, not one per hour).
-    static HOUR_MULTIPLIERS: std::cell::Cell<Vec<f64>> = const { std::cell::Cell::new(Vec::new()) };
-    /// The indirect grid's relative sky luminances of the hour being computed (one buffer
-    /// per thread, not one per hour).
-    static INDIRECT_REL: std::cell::RefCell<Vec<f64>> = const { std::cell::RefCell::new(Vec::new()) };
+    /// The direct grid's relative sky luminances of the hour being computed (one buffer per
+    /// thread, not one per hour).
+    static NODE_LUMINANCES: std::cell::Cell<Vec<f64>> = const { std::cell::Cell::new(Vec::new()) };
 }
 
-/// The hour's multipliers of the coefficients, in the layout of [`Layout`]: sky luminance at
-/// the direct grid's nodes (already in `out`, empty without a sky), +0 at the indirect grid's
-/// nodes ([`fill_indirect_sky`] sets the live ones), the ground's luminance (`out` ends
-/// `layout.indirect_sun` long); returned, the sun's direct normal value spread over the
-/// indirect sun's nodes by the basis weights (the columns that are not zero, each value
-/// summed as into a row of zeros).
-fn multipliers(h: &LitHour, layout: &Layout, out: &mut Vec<f64>) -> Vec<(usize, f64)> {
-    if h.sky.is_none() {
-        out.clear();
-    }
-    out.resize(layout.indirect_sun, 0.0);
-    out[layout.ground] = h.ground_luminance;
+/// The hour's multipliers of the interreflected sun's nodes: its direct normal value spread
+/// over them by the basis weights, as (column in the coefficient row, value) for the columns
+/// that are not zero (each value summed as into a row of zeros).
+fn sun_multipliers(h: &LitHour, layout: &Layout) -> Vec<(usize, f64)> {
     let mut sun: Vec<(usize, f64)> = Vec::new();
     if let Some(s) = &h.sun {
         let e = s.normal_illuminance();
@@ -397,47 +353,113 @@ fn multipliers(h: &LitHour, layout: &Layout, out: &mut Vec<f64>) -> Vec<(usize, 
     sun
 }
 
-/// Sets each lit hour's sky luminance at the indirect grid's `live` nodes (indices into
-/// `layout.indirect_dirs`, ascending) in its multipliers; the other indirect nodes stay +0.
-/// Only the live nodes (those some patch sees) have coefficients that are not +0, so the
-/// products are the same bits as with the sky at every node (c · L = +0 for c = +0).
-pub(super) fn fill_indirect_sky(
-    lit: &[LitHour],
-    m: &mut Multipliers,
-    layout: &Layout,
-    live: &[usize],
-) {
-    if live.is_empty() {
-        return;
+/// Where each slot of a run's compact multipliers row ([`Union`]: the column groups that
+/// some sensor of the run needs) takes its value from in a lit hour, in the layout of
+/// [`Layout`]: the sky's luminance at the direct grid's nodes and at the indirect grid's live
+/// nodes (those some patch sees; the others +0, as their coefficients are: c · L = +0 for
+/// c = +0), the ground's luminance, the interreflected sun's values; +0 elsewhere.
+pub(super) struct RowPlan<'a> {
+    union: &'a Union,
+    direct: Nodes,
+    indirect: Nodes,
+    /// The directions of the live indirect nodes, all of them: the slice whose relative
+    /// luminances `indirect` takes.
+    live_dirs: Vec<DVec3>,
+    ground: Option<usize>,
+}
+
+/// Some nodes of a grid in a compact row: their indices in the reference slice of
+/// directions, their directions, their slots.
+#[derive(Default)]
+struct Nodes {
+    at: Vec<usize>,
+    dirs: Vec<DVec3>,
+    slots: Vec<usize>,
+}
+
+impl Nodes {
+    fn push(&mut self, at: usize, dir: DVec3, slot: usize) {
+        self.at.push(at);
+        self.dirs.push(dir);
+        self.slots.push(slot);
     }
-    let dirs: Vec<DVec3> = live.iter().map(|&k| layout.indirect_dirs[k]).collect();
-    // The rows of the lit hours with a sky (`lit` is in record order).
-    let mut rows: Vec<(&Sky, &mut [f64])> = Vec::with_capacity(lit.len());
-    let mut hours = lit
-        .iter()
-        .filter_map(|h| Some((h.record, h.sky.as_ref()?)))
-        .peekable();
-    for (record, row) in m.values.chunks_mut(m.width.max(1)).enumerate() {
-        if let Some(&(_, sky)) = hours.peek().filter(|(r, _)| *r == record) {
-            rows.push((sky, row));
-            hours.next();
+
+    /// `sky`'s luminance at the nodes into their slots of `row`: its relative luminances as
+    /// [`Sky::relative_luminances`] gives them over the whole slice `all` (bit for bit),
+    /// times its zenith luminance.
+    fn fill(&self, sky: &Sky, all: &[DVec3], rel: &mut Vec<f64>, row: &mut [f64]) {
+        if self.at.is_empty() {
+            return;
+        }
+        if sky.relative_luminances_elementwise() {
+            sky.relative_luminances(&self.dirs, rel);
+        } else {
+            sky.relative_luminances(all, rel);
+            let picked: Vec<f64> = self.at.iter().map(|&k| rel[k]).collect();
+            *rel = picked;
+        }
+        for (&s, r) in self.slots.iter().zip(rel.iter()) {
+            row[s] = sky.zenith_luminance * r;
         }
     }
-    rows.into_par_iter().for_each(|(sky, row)| {
-        let out = &mut row[layout.indirect_sky..layout.ground];
-        INDIRECT_REL.with_borrow_mut(|rel| {
-            sky.relative_luminances(&dirs, rel);
-            for (&k, r) in live.iter().zip(rel.iter()) {
-                out[k] = sky.zenith_luminance * r;
+}
+
+impl<'a> RowPlan<'a> {
+    /// The plan of `union`'s row; `live`: the indirect grid's live nodes (ascending indices
+    /// into `layout.indirect_dirs`).
+    pub(super) fn new(layout: &Layout, live: &[usize], union: &'a Union) -> RowPlan<'a> {
+        let mut plan = RowPlan {
+            union,
+            direct: Nodes::default(),
+            indirect: Nodes::default(),
+            live_dirs: live.iter().map(|&k| layout.indirect_dirs[k]).collect(),
+            ground: None,
+        };
+        for (slot, c) in union.needed() {
+            if c < layout.indirect_sky {
+                plan.direct.push(c, layout.direct_dirs[c], slot);
+            } else if c < layout.ground {
+                if let Ok(j) = live.binary_search(&(c - layout.indirect_sky)) {
+                    plan.indirect.push(j, plan.live_dirs[j], slot);
+                }
+            } else if c == layout.ground {
+                plan.ground = Some(slot);
             }
-        });
-    });
+        }
+        plan
+    }
+
+    /// The multipliers of the lit hour `h` into `row` (the compact row, cleared first), `rel`
+    /// a buffer: the same values as the hour's full row of multipliers at the same columns.
+    pub(super) fn fill(
+        &self,
+        h: &LitHour,
+        layout: &Layout,
+        rel: &mut Vec<f64>,
+        row: &mut Vec<f64>,
+    ) {
+        row.clear();
+        row.resize(self.union.len(), 0.0);
+        if let Some(sky) = &h.sky {
+            self.direct.fill(sky, &layout.direct_dirs, rel, row);
+            self.indirect.fill(sky, &self.live_dirs, rel, row);
+        }
+        if let Some(g) = self.ground {
+            row[g] = h.ground_luminance;
+        }
+        for &(c, v) in &h.sun_multipliers {
+            if let Some(s) = self.union.slot(c) {
+                row[s] = v;
+            }
+        }
+    }
 }
 
 /// Where each part of a coefficient row lies.
 #[derive(Clone, Debug)]
 pub(super) struct Layout {
     pub direct: SkyGrid,
+    pub direct_dirs: Vec<DVec3>,
     pub indirect: SkyGrid,
     pub indirect_dirs: Vec<DVec3>,
     /// The interreflected sun's nodes (`indirect` itself, or a finer grid's sun band).
@@ -455,6 +477,7 @@ impl Layout {
         let (kd, ki, ks) = (direct.len(), indirect.len(), sun.len());
         Layout {
             direct,
+            direct_dirs: direct.directions(),
             indirect,
             indirect_dirs: indirect.directions(),
             sun,
@@ -462,6 +485,59 @@ impl Layout {
             ground: kd + ki,
             indirect_sun: kd + ki + 1,
             width: kd + ki + 1 + ks,
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// A compact row's sky luminances have the bits of the whole grid's
+    /// ([`Sky::relative_luminances`] over every node, times the zenith luminance): for skies
+    /// computed direction by direction, and for a Perez sky whose exponent d χ leaves the
+    /// vectorised range (bin 1 with a large Δ: d ≈ −1.8e3), where the whole grid is computed.
+    #[test]
+    fn a_rows_nodes_take_the_whole_grids_bits() {
+        let all = SkyGrid::new(15).directions();
+        let mut nodes = Nodes::default();
+        for (i, k) in (3..all.len()).step_by(11).enumerate() {
+            nodes.push(k, all[k], 2 * i);
+        }
+        let skies = [
+            (
+                SkyModel::Perez {
+                    epsilon: 2.0,
+                    delta: 0.25,
+                },
+                true,
+            ),
+            (
+                SkyModel::Perez {
+                    epsilon: 1.0,
+                    delta: 3.0,
+                },
+                false,
+            ),
+            (SkyModel::CieOvercast, true),
+        ];
+        for (model, elementwise) in skies {
+            let sky = Sky::new(model, 50.0, 200.0).with_zenith_luminance(1234.5);
+            assert_eq!(
+                sky.relative_luminances_elementwise(),
+                elementwise,
+                "{model:?}"
+            );
+            let mut whole = Vec::new();
+            sky.relative_luminances(&all, &mut whole);
+            let mut row = vec![f64::NAN; 2 * nodes.at.len()];
+            nodes.fill(&sky, &all, &mut Vec::new(), &mut row);
+            assert!(whole.iter().any(|&l| l > 0.0), "{model:?}");
+            for (&k, &slot) in nodes.at.iter().zip(&nodes.slots) {
+                let want = sky.zenith_luminance * whole[k];
+                assert_eq!(row[slot].to_bits(), want.to_bits(), "{model:?} node {k}");
+                assert!(row[slot + 1].is_nan(), "only the nodes' slots are written");
+            }
         }
     }
 }

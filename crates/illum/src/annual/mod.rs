@@ -26,7 +26,8 @@
 //!   interreflected coefficients. Cost: (2 × 401 + 1) solutions of the mesh, once.
 //!
 //! Then one product of the sensor's coefficient row with each hour's multipliers (by blocks of
-//! sensors, `product.rs`; the multipliers of an hour computed with its sky, in parallel). Sensors
+//! sensors, `product.rs`; an hour's multipliers assembled once per sensor range from its sky,
+//! only at the columns some sensor of the range needs, hours in parallel). Sensors
 //! are every grid point (grids in order, row-major, edge-1 index fastest), then every point;
 //! any sub-range of sensors gives the same bits as the whole ([`AnnualPrepared::illuminance`]).
 //!

@@ -1,7 +1,8 @@
 //! The hourly product of a block of sensors: each sensor's coefficient row times every lit
-//! hour's multipliers, with the multipliers read once per block (not once per sensor) and
+//! hour's multipliers. The multipliers of an hour are assembled once for all the blocks of a
+//! run, in a compact row of only the column groups that some block keeps ([`Union`]), and
 //! the column groups that are zero for the whole block (sky nodes no sensor of the block
-//! sees) skipped.
+//! sees) are skipped.
 //!
 //! A dot product sums column k into partial sum k mod [`LANES`], then the partial sums in a
 //! fixed order. A skipped group adds exact zeros to every partial sum, so a sensor's result
@@ -24,8 +25,14 @@ const ROWS_AT_ONCE: usize = 4;
 pub(super) struct Block {
     /// The kept groups' first columns.
     starts: Vec<usize>,
+    /// Per kept group, its columns that are non-zero in some row (bit l: column start + l).
+    masks: Vec<u8>,
     /// Row-major: rows × (kept groups × LANES) coefficients.
     packed: Vec<f64>,
+    /// Rows.
+    rows: usize,
+    /// Per kept group, its place in the run's [`Union`] ([`Block::place`]).
+    at: Vec<u32>,
 }
 
 impl Block {
@@ -33,17 +40,34 @@ impl Block {
     pub(super) fn new(rows: &[Vec<f64>]) -> Block {
         let width = rows.first().map_or(0, Vec::len);
         let at = |r: &[f64], k: usize| r.get(k).copied().unwrap_or(0.0);
-        let starts: Vec<usize> = (0..width)
+        let mask = |k: usize| -> u8 {
+            (0..LANES)
+                .filter(|&l| rows.iter().any(|r| at(r, k + l) != 0.0))
+                .fold(0, |m, l| m | 1 << l)
+        };
+        let (starts, masks): (Vec<usize>, Vec<u8>) = (0..width)
             .step_by(LANES)
-            .filter(|&k| rows.iter().any(|r| (k..k + LANES).any(|c| at(r, c) != 0.0)))
-            .collect();
+            .map(|k| (k, mask(k)))
+            .filter(|&(_, m)| m != 0)
+            .unzip();
         let mut packed = Vec::with_capacity(rows.len() * starts.len() * LANES);
         for r in rows {
             for &k in &starts {
                 packed.extend((k..k + LANES).map(|c| at(r, c)));
             }
         }
-        Block { starts, packed }
+        Block {
+            starts,
+            masks,
+            packed,
+            rows: rows.len(),
+            at: Vec::new(),
+        }
+    }
+
+    /// Rows (sensors) of the block.
+    pub(super) fn rows(&self) -> usize {
+        self.rows
     }
 
     /// Columns kept per row.
@@ -51,91 +75,112 @@ impl Block {
         self.starts.len() * LANES
     }
 
-    /// The kept groups of one hour's multipliers that [`Block::dots`] needs, into `hour`:
-    /// `m` the first multipliers (those beyond it 0) and `sparse` (column, value) the
-    /// non-zero ones among those beyond `m`. The groups wholly inside `m` are read there in
-    /// place (no copy); the few others (the one across `m`'s end, those of `sparse`) are
-    /// assembled in `hour`'s own buffer. Only the groups with a non-zero multiplier are
-    /// listed, in ascending order.
-    pub(super) fn select(&self, m: &[f64], sparse: &[(usize, f64)], hour: &mut HourGroups) {
+    /// Finds the block's groups in `union` (which holds them all).
+    pub(super) fn place(&mut self, union: &Union) {
+        self.at = self
+            .starts
+            .iter()
+            .map(|k| {
+                union
+                    .starts
+                    .binary_search(k)
+                    .expect("a block's group is in the union") as u32
+            })
+            .collect();
+    }
+
+    /// The kept groups of one hour that [`Block::dots`] needs, into `hour`: those whose
+    /// multipliers are not all zero (`live`, per group of the [`Union`], from
+    /// [`Union::live_groups`]), in ascending order, with their offsets in the compact row.
+    pub(super) fn select(&self, live: &[bool], hour: &mut HourGroups) {
         hour.inner.clear();
-        hour.tail.clear();
-        hour.tail_groups.clear();
-        let split = self.starts.partition_point(|&k| k + LANES <= m.len());
-        for (g, &k) in self.starts[..split].iter().enumerate() {
-            if m[k..k + LANES].iter().any(|&x| x != 0.0) {
-                hour.inner.push((g as u32, k as u32));
+        for (g, &u) in self.at.iter().enumerate() {
+            if live[u as usize] {
+                hour.inner.push((g as u32, u * LANES as u32));
             }
         }
-        // The tail: the group across m's end (if kept), then the groups of `sparse`.
-        let mut entries: Vec<(usize, usize, f64)> = Vec::with_capacity(sparse.len() + LANES);
-        if let Some(&k) = self.starts.get(split).filter(|&&k| k < m.len()) {
-            entries.extend((k..m.len()).map(|c| (split, c - k, m[c])));
-        }
-        for &(c, v) in sparse {
-            if let Ok(g) = self.starts.binary_search(&(c - c % LANES)) {
-                entries.push((g, c % LANES, v));
-            }
-        }
-        entries.sort_by_key(|e| e.0);
-        for &(g, lane, v) in &entries {
-            if hour.tail_groups.last().map(|t| t.0) != Some(g as u32) {
-                hour.tail_groups.push((g as u32, hour.tail.len() as u32));
-                hour.tail.extend([0.0; LANES]);
-            }
-            let at = hour.tail.len() - LANES + lane;
-            hour.tail[at] = v;
-        }
-        let tail = &hour.tail;
-        hour.tail_groups.retain(|&(_, o)| {
-            let o = o as usize;
-            tail[o..o + LANES].iter().any(|&x| x != 0.0)
-        });
     }
 
-    /// Row `s` times the hour's multipliers `m` over all the kept columns (the reference of
-    /// [`Block::dots`]).
-    #[cfg(test)]
-    fn dot(&self, s: usize, m: &[f64], sparse: &[(usize, f64)]) -> f64 {
-        let n = self.kept();
-        let mut buf = Vec::with_capacity(n);
-        for &k in &self.starts {
-            buf.extend((k..k + LANES).map(|c| m.get(c).copied().unwrap_or(0.0)));
-        }
-        for &(c, v) in sparse {
-            if let Ok(g) = self.starts.binary_search(&(c - c % LANES)) {
-                buf[g * LANES + c % LANES] = v;
-            }
-        }
-        dot(&self.packed[s * n..(s + 1) * n], &buf)
-    }
-
-    /// Every row times the hour's multipliers `m` (the same `m` that [`Block::select`] was
-    /// given, with its `hour`), into `out` (one value per row, `out` as long as the block has
-    /// rows), over the hour's non-zero groups: the same bits as each row's own dot product
-    /// over every column (the same non-zero terms in the same partial sums, in the same
-    /// order), [`ROWS_AT_ONCE`] rows interleaved so that their independent sums overlap.
-    pub(super) fn dots(&self, m: &[f64], hour: &HourGroups, out: &mut [f64]) {
+    /// Every row times the hour's compact multipliers `row` (the [`Union`]'s layout, the
+    /// groups `hour` from [`Block::select`]), into `out` (one value per row, `out` as long
+    /// as the block has rows): the same bits as each row's own dot product over every
+    /// column (the same non-zero terms in the same partial sums, in the same order),
+    /// [`ROWS_AT_ONCE`] rows interleaved so that their independent sums overlap.
+    pub(super) fn dots(&self, row: &[f64], hour: &HourGroups, out: &mut [f64]) {
         let n = self.kept();
         if n == 0 {
             out.fill(dot(&[], &[]));
             return;
         }
-        dots_into(&self.packed, n, m, hour, out);
+        dots_into(&self.packed, n, row, &hour.inner, out);
+    }
+}
+
+/// The column groups kept by some block of a run, ascending: the layout of the compact
+/// multipliers row of an hour (group u at `u × LANES`).
+pub(super) struct Union {
+    starts: Vec<usize>,
+    /// Per group, its columns that are non-zero in some row of some block.
+    masks: Vec<u8>,
+}
+
+impl Union {
+    /// The union of the blocks' kept groups; each block placed in it ([`Block::place`]).
+    pub(super) fn of(blocks: &mut [Block]) -> Union {
+        let mut starts: Vec<usize> = blocks
+            .iter()
+            .flat_map(|b| b.starts.iter().copied())
+            .collect();
+        starts.sort_unstable();
+        starts.dedup();
+        let mut masks = vec![0u8; starts.len()];
+        for b in blocks.iter() {
+            for (k, m) in b.starts.iter().zip(&b.masks) {
+                masks[starts.binary_search(k).expect("just collected")] |= m;
+            }
+        }
+        let union = Union { starts, masks };
+        for b in blocks {
+            b.place(&union);
+        }
+        union
+    }
+
+    /// The compact row's length: groups × [`LANES`].
+    pub(super) fn len(&self) -> usize {
+        self.starts.len() * LANES
+    }
+
+    /// The columns of the compact row whose multipliers some row needs, as (slot, column),
+    /// in order: those non-zero in some row of some block. The others multiply only zero
+    /// coefficients (x · 0 = +0 for a finite x, the same term as 0 · 0), so they may stay +0.
+    pub(super) fn needed(&self) -> impl Iterator<Item = (usize, usize)> + '_ {
+        let groups = self.starts.iter().zip(&self.masks).enumerate();
+        groups.flat_map(|(g, (&k, &m))| {
+            (0..LANES)
+                .filter(move |&l| m & 1 << l != 0)
+                .map(move |l| (g * LANES + l, k + l))
+        })
+    }
+
+    /// The slot of column `c` in the compact row, if its group is kept.
+    pub(super) fn slot(&self, c: usize) -> Option<usize> {
+        let g = self.starts.binary_search(&(c - c % LANES)).ok()?;
+        Some(g * LANES + c % LANES)
+    }
+
+    /// Per group, whether the compact `row` has a non-zero multiplier in it, into `live`.
+    pub(super) fn live_groups(row: &[f64], live: &mut Vec<bool>) {
+        live.clear();
+        live.extend(row.chunks_exact(LANES).map(|g| g.iter().any(|&x| x != 0.0)));
     }
 }
 
 /// One hour's non-zero multiplier groups among a [`Block`]'s kept ones ([`Block::select`]),
-/// reused from hour to hour.
+/// reused from hour to hour: (kept group, its first slot in the compact row).
 #[derive(Default)]
 pub(super) struct HourGroups {
-    /// (kept group, its first column in the multipliers `m`): groups read from `m` itself.
     inner: Vec<(u32, u32)>,
-    /// (kept group, its offset in `tail`): the groups assembled in `tail`, after the inner
-    /// ones (higher columns).
-    tail_groups: Vec<(u32, u32)>,
-    /// The assembled groups' values, [`LANES`] each.
-    tail: Vec<f64>,
 }
 
 /// Adds row block `r` (rows of `n` values) times the groups `list` of `src` to `acc`.
@@ -159,40 +204,37 @@ fn accumulate(
     }
 }
 
-/// Row `s` of `packed` times the hour's groups, each term in the partial sum of its lane, in
+/// Row `row` times the groups `list` of `src`, each term in the partial sum of its lane, in
 /// ascending group order (as [`dot`] adds them).
-fn dot_groups(row: &[f64], m: &[f64], hour: &HourGroups) -> f64 {
+fn dot_groups(row: &[f64], src: &[f64], list: &[(u32, u32)]) -> f64 {
     let mut acc = [0.0f64; LANES];
-    let lists = [(m, &hour.inner), (hour.tail.as_slice(), &hour.tail_groups)];
-    for (src, list) in lists {
-        for &(g, o) in list.iter() {
-            let (i, o) = (g as usize, o as usize);
-            let y = &src[o..o + LANES];
-            let x = &row[i * LANES..(i + 1) * LANES];
-            for ((s, x), y) in acc.iter_mut().zip(x).zip(y) {
-                *s += x * y;
-            }
+    for &(g, o) in list {
+        let (i, o) = (g as usize, o as usize);
+        let y = &src[o..o + LANES];
+        let x = &row[i * LANES..(i + 1) * LANES];
+        for ((s, x), y) in acc.iter_mut().zip(x).zip(y) {
+            *s += x * y;
         }
     }
     (acc[0] + acc[1]) + (acc[2] + acc[3])
 }
 
 /// `out[s]` = row `s` of `packed` (rows of `n` values, `n` a multiple of [`LANES`]) times
-/// the hour's groups (`m` and `hour`, [`Block::select`]), each as [`dot`] computes it.
+/// the groups `list` of the compact row `src` ([`Block::select`]), each as [`dot`] computes
+/// it.
 #[multiversion(targets("x86_64+avx2+fma", "x86_64+avx", "aarch64+neon"))]
-fn dots_into(packed: &[f64], n: usize, m: &[f64], hour: &HourGroups, out: &mut [f64]) {
+fn dots_into(packed: &[f64], n: usize, src: &[f64], list: &[(u32, u32)], out: &mut [f64]) {
     let quads = out.len() / ROWS_AT_ONCE;
     for (q, o) in out.chunks_exact_mut(ROWS_AT_ONCE).enumerate() {
         let r = &packed[q * ROWS_AT_ONCE * n..(q + 1) * ROWS_AT_ONCE * n];
         let mut acc = [[0.0f64; LANES]; ROWS_AT_ONCE];
-        accumulate(&mut acc, r, n, m, &hour.inner);
-        accumulate(&mut acc, r, n, &hour.tail, &hour.tail_groups);
+        accumulate(&mut acc, r, n, src, list);
         for (o, a) in o.iter_mut().zip(&acc) {
             *o = (a[0] + a[1]) + (a[2] + a[3]);
         }
     }
     for (s, o) in out.iter_mut().enumerate().skip(quads * ROWS_AT_ONCE) {
-        *o = dot_groups(&packed[s * n..(s + 1) * n], m, hour);
+        *o = dot_groups(&packed[s * n..(s + 1) * n], src, list);
     }
 }
 
@@ -221,8 +263,36 @@ mod tests {
         dot(&pad(row), &pad(m))
     }
 
+    /// Every block's rows times the full multipliers `m` through the blocks' union (the
+    /// compact row assembled from `m`), with the groups `select` lists.
+    fn run(blocks: &mut [Block], m: &[f64]) -> (Vec<Vec<f64>>, Vec<Vec<u32>>) {
+        let union = Union::of(blocks);
+        let mut row = vec![0.0; union.len()];
+        for (slot, c) in union.needed() {
+            row[slot] = m.get(c).copied().unwrap_or(0.0);
+        }
+        let mut live = Vec::new();
+        Union::live_groups(&row, &mut live);
+        let mut hour = HourGroups::default();
+        let mut out = Vec::new();
+        let mut listed = Vec::new();
+        for b in blocks.iter() {
+            b.select(&live, &mut hour);
+            let mut d = vec![f64::NAN; b.rows()];
+            b.dots(&row, &hour, &mut d);
+            out.push(d);
+            listed.push(
+                hour.inner
+                    .iter()
+                    .map(|g| b.starts[g.0 as usize] as u32)
+                    .collect(),
+            );
+        }
+        (out, listed)
+    }
+
     #[test]
-    fn a_sensor_gets_the_same_bits_in_any_block() {
+    fn a_sensor_gets_the_same_bits_in_any_block_and_any_union() {
         // Rows with different zero groups; width 11 (not a multiple of LANES).
         let w = 11;
         let row = |s: usize| -> Vec<f64> {
@@ -238,73 +308,29 @@ mod tests {
         };
         let m: Vec<f64> = (0..w).map(|k| 1.0 / (k as f64 + 0.7)).collect();
         let rows: Vec<Vec<f64>> = (0..5).map(row).collect();
-        let all = Block::new(&rows);
-        for (s, r) in rows.iter().enumerate() {
-            let alone = Block::new(std::slice::from_ref(r));
-            assert!(alone.kept() < all.kept(), "row {s} skips a group");
-            assert_eq!(
-                alone.dot(0, &m, &[]).to_bits(),
-                all.dot(s, &m, &[]).to_bits()
-            );
-            assert_eq!(all.dot(s, &m, &[]).to_bits(), full(r, &m).to_bits());
-            let exact: f64 = r.iter().zip(&m).map(|(a, b)| a * b).sum();
-            assert!((all.dot(s, &m, &[]) - exact).abs() < 1e-12 * exact.abs());
-        }
-        // All rows at once (four interleaved, then the remainder): the same bits.
-        let mut out = vec![f64::NAN; rows.len()];
-        let mut hour = HourGroups::default();
-        all.select(&m, &[], &mut hour);
-        let groups: Vec<u32> = hour
-            .inner
+        // All rows in one block (four interleaved, then the remainder).
+        let mut all = [Block::new(&rows)];
+        let (whole, _) = run(&mut all, &m);
+        // Each row alone, in its own union and in the union of all the single blocks.
+        let mut singles: Vec<Block> = rows
             .iter()
-            .chain(&hour.tail_groups)
-            .map(|g| g.0)
+            .map(|r| Block::new(std::slice::from_ref(r)))
             .collect();
-        assert_eq!(groups, [0, 1, 2]);
-        all.dots(&m, &hour, &mut out);
-        for (s, o) in out.iter().enumerate() {
-            assert_eq!(o.to_bits(), all.dot(s, &m, &[]).to_bits(), "row {s}");
-        }
-    }
-
-    /// The multipliers as a dense head and sparse (column, value) entries beyond it give
-    /// the same products as the full row of multipliers, whether or not an entry's group
-    /// is kept.
-    #[test]
-    fn sparse_multipliers_gather_as_the_full_row() {
-        let w = 14;
-        // Row 1 alone is non-zero in the last group (12..14), no row in 8..12.
-        let rows: Vec<Vec<f64>> = (0..3)
-            .map(|s| {
-                (0..w)
-                    .map(|k| match k {
-                        8..=11 => 0.0,
-                        12.. if s != 1 => 0.0,
-                        _ => 0.5 + (k + s) as f64,
-                    })
-                    .collect()
-            })
-            .collect();
-        let head = 6;
-        let sparse = [(7, 2.5), (9, 4.0), (13, 0.25)];
-        let mut m: Vec<f64> = (0..head).map(|k| 1.0 + k as f64).collect();
-        m.resize(w, 0.0);
-        for &(c, v) in &sparse {
-            m[c] = v;
-        }
-        let block = Block::new(&rows);
-        assert_eq!(block.kept(), 3 * LANES, "groups 0, 1 and 3");
-        let mut hour = HourGroups::default();
-        block.select(&m[..head], &sparse, &mut hour);
-        // Group 0 inside the head; group 1 across its end (4, 5 and the sparse 7); group 3
-        // (the sparse 13); the sparse 9 falls in group 2, kept by no row.
-        assert_eq!(hour.inner, [(0, 0)]);
-        assert_eq!(hour.tail_groups, [(1, 0), (2, 4)]);
-        assert_eq!(hour.tail, [5.0, 6.0, 0.0, 2.5, 0.0, 0.25, 0.0, 0.0]);
-        let mut out = vec![f64::NAN; rows.len()];
-        block.dots(&m[..head], &hour, &mut out);
-        for (s, (o, r)) in out.iter().zip(&rows).enumerate() {
-            assert_eq!(o.to_bits(), full(r, &m).to_bits(), "row {s}");
+        let (together, _) = run(&mut singles, &m);
+        for (s, r) in rows.iter().enumerate() {
+            let mut alone = [Block::new(std::slice::from_ref(r))];
+            assert!(alone[0].kept() < all[0].kept(), "row {s} skips a group");
+            let (a, _) = run(&mut alone, &m);
+            let want = full(r, &m).to_bits();
+            assert_eq!(a[0][0].to_bits(), want, "row {s} alone");
+            assert_eq!(
+                together[s][0].to_bits(),
+                want,
+                "row {s} among single blocks"
+            );
+            assert_eq!(whole[0][s].to_bits(), want, "row {s} in the whole block");
+            let exact: f64 = r.iter().zip(&m).map(|(a, b)| a * b).sum();
+            assert!((whole[0][s] - exact).abs() < 1e-12 * exact.abs());
         }
     }
 
@@ -330,20 +356,36 @@ mod tests {
                 }
             })
             .collect();
-        let block = Block::new(&rows);
-        let mut hour = HourGroups::default();
-        block.select(&m, &[], &mut hour);
-        let groups: Vec<u32> = hour
-            .inner
-            .iter()
-            .chain(&hour.tail_groups)
-            .map(|g| g.0)
-            .collect();
-        assert_eq!(groups, [0, 2, 3]);
-        let mut out = vec![f64::NAN; rows.len()];
-        block.dots(&m, &hour, &mut out);
-        for (s, (o, r)) in out.iter().zip(&rows).enumerate() {
+        let mut blocks = [Block::new(&rows)];
+        let (out, listed) = run(&mut blocks, &m);
+        assert_eq!(listed[0], [0, 8, 12], "the groups' first columns");
+        for (s, (o, r)) in out[0].iter().zip(&rows).enumerate() {
             assert_eq!(o.to_bits(), full(r, &m).to_bits(), "row {s}");
         }
+    }
+
+    /// The union holds every block's groups once, in column order; a column's slot is found
+    /// only when its group is kept.
+    #[test]
+    fn the_union_lays_out_the_kept_groups_in_column_order() {
+        let row = |live: &[usize]| -> Vec<f64> {
+            (0..20)
+                .map(|k| if live.contains(&k) { 1.0 } else { 0.0 })
+                .collect()
+        };
+        let mut blocks = [
+            Block::new(&[row(&[17]), row(&[1])]),
+            Block::new(&[row(&[9, 2])]),
+        ];
+        let union = Union::of(&mut blocks);
+        assert_eq!(union.starts, [0, 8, 16]);
+        assert_eq!(union.len(), 3 * LANES);
+        assert_eq!(blocks[0].at, [0, 2]);
+        assert_eq!(blocks[1].at, [0, 1]);
+        let needed: Vec<(usize, usize)> = union.needed().collect();
+        assert_eq!(needed, [(1, 1), (2, 2), (5, 9), (9, 17)]);
+        assert_eq!(union.slot(10), Some(6));
+        assert_eq!(union.slot(17), Some(9));
+        assert_eq!(union.slot(5), None);
     }
 }

@@ -389,6 +389,16 @@ impl Sky {
         }
     }
 
+    /// Whether [`Sky::relative_luminances`] gives each direction the same bits in any slice
+    /// of directions (each value computed on its own): false only for a Perez sky whose
+    /// exponent d χ could leave the vectorised exponential's range (|d| π > 700), where a
+    /// slice with such a direction takes libm's exponential for all of its directions.
+    pub fn relative_luminances_elementwise(&self) -> bool {
+        let perez = matches!(self.model, SkyModel::Perez { .. });
+        // |χ| ≤ π (acos_poly's result, rounded) < 3.2.
+        !perez || self.params[3].abs() * 3.2 <= EXP_RANGE
+    }
+
     /// L(ω), cd/m² (or W/(m²·sr)).
     pub fn luminance(&self, w: DVec3) -> f64 {
         self.zenith_luminance * self.relative_luminance(w)
@@ -582,6 +592,51 @@ const EXP_TAYLOR: [f64; 14] = [
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// Where [`Sky::relative_luminances_elementwise`] says so, any subset of directions
+    /// gets the bits of the whole slice (the annual engine's compact rows rely on it).
+    #[test]
+    fn relative_luminances_of_a_subset_have_the_whole_slices_bits() {
+        let dirs = crate::annual::SkyGrid::new(15).directions();
+        let picked: Vec<usize> = (0..dirs.len()).step_by(7).collect();
+        let sub: Vec<DVec3> = picked.iter().map(|&k| dirs[k]).collect();
+        let (mut all, mut part) = (Vec::new(), Vec::new());
+        for (epsilon, delta) in [
+            (1.0, 0.1),
+            (1.5, 0.2),
+            (3.0, 0.3),
+            (6.5, 0.15),
+            (12.0, 0.05),
+        ] {
+            for zenith in [10.0, 45.0, 80.0] {
+                let sky = Sky::new(SkyModel::Perez { epsilon, delta }, zenith, 150.0);
+                assert!(sky.relative_luminances_elementwise());
+                sky.relative_luminances(&dirs, &mut all);
+                sky.relative_luminances(&sub, &mut part);
+                for (&k, v) in picked.iter().zip(&part) {
+                    assert_eq!(
+                        v.to_bits(),
+                        all[k].to_bits(),
+                        "ε {epsilon}, Z {zenith}, node {k}"
+                    );
+                }
+            }
+        }
+        let wild = Sky::new(
+            SkyModel::Perez {
+                epsilon: 1.0,
+                delta: 3.0,
+            },
+            50.0,
+            0.0,
+        );
+        assert!(
+            wild.params[3].abs() * 3.2 > EXP_RANGE,
+            "d = {}",
+            wild.params[3]
+        );
+        assert!(!wild.relative_luminances_elementwise());
+    }
 
     #[test]
     fn parse_names_and_typed_error() {

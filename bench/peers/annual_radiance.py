@@ -6,9 +6,11 @@ ASE1000,250h.
     python3 bench/peers/annual_radiance.py [--scene examples/annual.toml]
         [--weather FILE.epw] [--settings usual,high] [--spacings 0.25,0.1,0.04]
         [--radiance-spacings 0.25] [--out FILE.md] [--reference-cache DIR] [--reference high]
-        [--illum-bin PATH]
+        [--illum-bin PATH] [--sun-cache DIR|none]
 
-`--reference-cache DIR` reuses reference runs made by bench/peers/annual_reference.py (the
+`--sun-cache DIR` (default target/bench-cache) keeps the exact-sun reference
+(radiance_point_sun, ≈ 40 s) under the SHA-256 of its inputs (geometry, sensors, .wea,
+years, Radiance binaries) and reuses it; `none` recomputes it. `--reference-cache DIR` reuses reference runs made by bench/peers/annual_reference.py (the
 high setting takes minutes to an hour on a shared machine). When the reference has its
 direct-sun matrix, the mean-lx reference is "SETTING, exact sun": its total with the smeared
 sun replaced by the LM-83 point sun (radiance_point_sun: gendaylit + one rtrace -ab 0 ray per
@@ -344,6 +346,36 @@ def radiance_point_sun(scene, positions, normals, wea, tmp, env, years=None):
     return e, time.perf_counter() - t0
 
 
+def cached_point_sun(cache, scene, positions, normals, wea, tmp, env, years=None):
+    """radiance_point_sun through a cache directory (None: no cache), keyed by the SHA-256 of
+    its inputs: the black-room Radiance geometry, the sensors' positions and normals, the
+    .wea file, the records' years and the rtrace and gendaylit binaries used. Returns
+    (sensors × hours lx, seconds of the run that computed it, whether it came from the
+    cache)."""
+    import hashlib
+
+    if cache is None:
+        return (*radiance_point_sun(scene, positions, normals, wea, tmp, env, years), False)
+    h = hashlib.sha256()
+    h.update(radiance_geometry(scene, black=True).encode())
+    h.update(np.ascontiguousarray(positions, dtype=np.float64).tobytes())
+    h.update(np.ascontiguousarray(normals, dtype=np.float64).tobytes())
+    h.update(open(wea, "rb").read())
+    h.update(repr(years).encode())
+    for tool in ("rtrace", "gendaylit"):
+        h.update(str(shutil.which(tool, path=env.get("PATH"))).encode())
+    f = os.path.join(cache, f"point-sun-{h.hexdigest()[:24]}.npz")
+    if os.path.exists(f):
+        z = np.load(f)
+        return z["sun"], float(z["seconds"]), True
+    sun, t = radiance_point_sun(scene, positions, normals, wea, tmp, env, years)
+    os.makedirs(cache, exist_ok=True)
+    part = f + ".part.npz"
+    np.savez(part, sun=sun, seconds=t)
+    os.replace(part, f)
+    return sun, t, False
+
+
 def radiance_metrics(r, grid_sizes):
     occ = (r["hours"] >= 8.0) & (r["hours"] < 18.0)
     tot = r["total"][:, occ]
@@ -376,6 +408,7 @@ def main():
     ap.add_argument("--illum-bin", default=None, help="the illum CLI to time (default target/release/illum; e.g. another build, side by side)")
     ap.add_argument("--out", default=None)
     ap.add_argument("--reference-cache", default=None, help="directory of annual_reference.py runs to reuse for non-usual settings")
+    ap.add_argument("--sun-cache", default=os.path.join(ROOT, "target", "bench-cache"), help="directory caching the exact-sun reference (radiance_point_sun) by its inputs' hash ('none': recompute every run)")
     ap.add_argument("--reference", default=None, help="the setting the others are compared with (default high)")
     a = ap.parse_args()
     if a.illum_bin:
@@ -446,9 +479,11 @@ def bench(a, weather, env, tmp):
     from annual_reference import epw_records
 
     years = [y for y, _, _ in epw_records(weather)]
-    sun, sun_t = radiance_point_sun(scene, base["positions"], base["normals"], wea, tmp, env, years)
+    cache = None if a.sun_cache == "none" else a.sun_cache
+    sun, sun_t, hit = cached_point_sun(cache, scene, base["positions"], base["normals"], wea, tmp, env, years)
     ase_ref = point_sun_ase({"sun": sun, "hours": wea_hours(wea)}, base["grid_sizes"])
-    out += [f"{n} sensors; illum via {base['how']}. ASE reference: Radiance point sun (gendaylit position and DNI, one rtrace -ab 0 ray per sensor and hour through the glass; {sun_t:.1f} s): ASE {ase_ref[0]:.1f} %.", ""]
+    took = f"{sun_t:.1f} s" + (", cached run" if hit else "")
+    out += [f"{n} sensors; illum via {base['how']}. ASE reference: Radiance point sun (gendaylit position and DNI, one rtrace -ab 0 ray per sensor and hour through the glass; {took}): ASE {ase_ref[0]:.1f} %.", ""]
     ref_name = a.reference or ("high" if "high" in rad else next(iter(rad)))
     hr = rad[ref_name]
     if hr["sun"] is not None:

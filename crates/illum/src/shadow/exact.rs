@@ -938,7 +938,9 @@ pub(super) enum Cover {
 /// angular radius `half_rad` < 90°) past the occluders: their shadows, projected from `p` onto
 /// the plane at unit distance along `axis`, cut out of the square circumscribing the disk
 /// there (side 2 tan α, enlarged by 10⁻⁶). Candidates are the triangles that meet the
-/// pyramid over that square (exact clipping, after the BVH's conservative box test).
+/// pyramid over that square (exact clipping, after the BVH's conservative box test). A
+/// shadow that holds the whole square ([`holds`]) hides the disk at once: the triangles after
+/// it are not projected, nothing is cut.
 pub(super) fn sun_cover(occ: &Occluders, p: DVec3, n: DVec3, axis: DVec3, half_rad: f64) -> Cover {
     if occ.bvh.is_empty() {
         return Cover::Clear;
@@ -961,8 +963,9 @@ pub(super) fn sun_cover(occ: &Occluders, p: DVec3, n: DVec3, axis: DVec3, half_r
     let min_area = 1e-14 * 8.0 * r * r;
     let eps = occ.eps;
     let mut shadows: Vec<Vec<P2>> = Vec::new();
+    let mut hidden = false;
     occ.bvh.for_each_in(&planes, |_, t| {
-        if !meets(&planes, t) {
+        if hidden || !meets(&planes, t) {
             return;
         }
         let tn = (t.b - t.a).cross(t.c - t.a);
@@ -995,8 +998,12 @@ pub(super) fn sun_cover(occ: &Occluders, p: DVec3, n: DVec3, axis: DVec3, half_r
         if a < 0.0 {
             proj.reverse();
         }
+        hidden = holds(&proj, &square2, min_area);
         shadows.push(proj);
     });
+    if hidden {
+        return Cover::Hidden;
+    }
     if shadows.is_empty() {
         return Cover::Clear;
     }
@@ -1014,6 +1021,18 @@ pub(super) fn sun_cover(occ: &Occluders, p: DVec3, n: DVec3, axis: DVec3, half_r
         }
         None => Cover::Partly(None),
     }
+}
+
+/// Whether every corner of `square` lies inside the convex counter-clockwise polygon `q`,
+/// each corner's twice-area with every edge above the sliver bound `min_area` (m², in the
+/// plane of both): then `q` covers the square (convex) whole and its cut leaves nothing.
+fn holds(q: &[P2], square: &[P2], min_area: f64) -> bool {
+    (0..q.len()).all(|k| {
+        let (a, b) = (q[k], q[(k + 1) % q.len()]);
+        square
+            .iter()
+            .all(|c| (b[0] - a[0]) * (c[1] - a[1]) - (b[1] - a[1]) * (c[0] - a[0]) > min_area)
+    })
 }
 
 /// The fraction of the projected solid angle of the disk of radius `rho` (in the gnomonic
@@ -1231,6 +1250,83 @@ mod tests {
             merged > 50 && separate > 20,
             "{merged} merged, {separate} apart"
         );
+    }
+
+    /// A square held by a triangle, one corner out, one corner on an edge (within the sliver
+    /// bound), and a clockwise triangle (not held).
+    #[test]
+    fn holds_the_square_only_inside() {
+        let sq: Vec<P2> = vec![[-1.0, -1.0], [1.0, -1.0], [1.0, 1.0], [-1.0, 1.0]];
+        let big: Vec<P2> = vec![[-4.0, -2.0], [4.0, -2.0], [0.0, 6.0]];
+        assert!(holds(&big, &sq, 1e-12));
+        // Its long edge along x + y = 0: the corner (1, 1) outside, (−1, −1) inside.
+        let half: Vec<P2> = vec![[-4.0, -2.0], [2.0, -2.0], [-4.0, 4.0]];
+        assert!(!holds(&half, &sq, 1e-12));
+        // The bottom edge along y = −1, the corners on it: not held.
+        let on: Vec<P2> = vec![[-4.0, -1.0], [4.0, -1.0], [0.0, 7.0]];
+        assert!(!holds(&on, &sq, 1e-12));
+        let cw: Vec<P2> = big.iter().rev().copied().collect();
+        assert!(!holds(&cw, &sq, 1e-12));
+    }
+
+    /// Over the floor of the hall with a skylight (the benchmark's, every 21st receiver),
+    /// `sun_cover` hides the disk exactly where the cut of the square by the shadows of all
+    /// the triangles leaves nothing (the cut it ran before the early exit; elsewhere its path
+    /// is unchanged), and both kinds occur.
+    #[test]
+    fn sun_cover_hidden_as_cut() {
+        let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
+            .join("../../bench/scenes/skylight.toml");
+        let scene = crate::scene::load(&path).unwrap();
+        let occ = scene.occluders().expect("the scene has occluders");
+        let sun = scene.lights[0].light.as_sun().expect("a sun");
+        let (axis, half) = (sun.to_sun(), sun.half_angle_deg().to_radians());
+        let g = &scene.grids[0];
+        let (mut hidden, mut seen) = (0, 0);
+        for j in (0..g.n2).step_by(7) {
+            for i in (0..g.n1).step_by(3) {
+                let p = g.point(i, j);
+                let fast = sun_cover(&occ, p, g.normal(), axis, half) == Cover::Hidden;
+                assert_eq!(fast, cut_hides(&occ, p, axis, half), "at {p}");
+                hidden += usize::from(fast);
+                seen += usize::from(!fast);
+            }
+        }
+        assert!(hidden > 2000 && seen > 50, "{hidden} hidden, {seen} not");
+    }
+
+    /// Whether the shadows of all the occluders' triangles cut the whole square of
+    /// `sun_cover` out (its projection, without the early exit).
+    fn cut_hides(occ: &Occluders, p: DVec3, axis: DVec3, half: f64) -> bool {
+        let u = axis.any_orthonormal_vector();
+        let v = axis.cross(u);
+        let r = half.tan() * (1.0 + 1e-6);
+        let square2: Vec<P2> = vec![[-r, -r], [r, -r], [r, r], [-r, r]];
+        let min_area = 1e-14 * 8.0 * r * r;
+        let h = |q: DVec3| (q - p).dot(axis);
+        let mut shadows = Vec::new();
+        occ.bvh.for_each_in(&[], |_, t| {
+            let mut part = clip_loop(&t.vertices(), |q| h(q) - occ.eps);
+            for (w, sign) in [(u, 1.0), (u, -1.0), (v, 1.0), (v, -1.0)] {
+                part = clip_loop(&part, |q| 2.0 * r * h(q) - sign * (q - p).dot(w));
+            }
+            let mut proj: Vec<P2> = part
+                .iter()
+                .map(|&q| {
+                    let d = (q - p) / h(q);
+                    [d.dot(u), d.dot(v)]
+                })
+                .collect();
+            let a = clip2d::twice_area(&proj);
+            if proj.len() >= 3 && a.abs() > min_area {
+                if a < 0.0 {
+                    proj.reverse();
+                }
+                shadows.push(proj);
+            }
+        });
+        let rest = cut_separated(vec![square2], &shadows, min_area, 256);
+        rest.expect("few pieces").is_empty()
     }
 
     #[test]

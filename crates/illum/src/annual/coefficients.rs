@@ -36,28 +36,67 @@ fn open_region(n: DVec3) -> Vec<SkyPiece> {
         .collect()
 }
 
-/// Calls `f(ω, c)` for the quadrature nodes of the visible upper (`ground` false) or lower
-/// hemisphere of the receiver at `p` (normal `n`): ω the real direction, c = τ(ω) (n·ω)⁺ dω
-/// (sr), τ the transmittance of the panes crossed.
-pub(super) fn for_each_node(
+/// A receiver's exact cut of the outside: the pieces of its visible sky and of its visible
+/// ground (the mirror image's sky, directions upward), past the occluders and above its
+/// horizon; the whole half-space's faces without occluders.
+#[derive(Clone, Debug, PartialEq)]
+pub(super) struct OutsideCut {
+    sky: Vec<SkyPiece>,
+    ground: Vec<SkyPiece>,
+}
+
+/// The receiver at `p` (normal `n`)'s [`OutsideCut`], past `occ`; `Fragmented` where a
+/// face's region needs more than `max_pieces` pieces.
+fn cut_outside(
     occ: Option<&Occluders>,
     p: DVec3,
     n: DVec3,
-    ground: bool,
     max_pieces: usize,
-    mut f: impl FnMut(DVec3, f64),
-) -> Result<(), Fragmented> {
+) -> Result<OutsideCut, Fragmented> {
     let nm = DVec3::new(n.x, n.y, -n.z);
-    let pieces = match (occ, ground) {
-        (Some(o), false) => o.visible_sky(p, n, max_pieces).ok_or(fragmented(p))?.pieces,
-        (Some(o), true) => {
-            o.visible_ground(p, n, max_pieces)
+    Ok(match occ {
+        Some(o) => OutsideCut {
+            sky: o.visible_sky(p, n, max_pieces).ok_or(fragmented(p))?.pieces,
+            ground: o
+                .visible_ground(p, n, max_pieces)
                 .ok_or(fragmented(p))?
-                .pieces
-        }
-        (None, false) => open_region(n),
-        (None, true) => open_region(nm),
+                .pieces,
+        },
+        None => OutsideCut {
+            sky: open_region(n),
+            ground: open_region(nm),
+        },
+    })
+}
+
+/// The projected solid angle (sr) of a cut's sky and ground seen by a receiver of normal
+/// `n`, panes' transmittance left out (Lambert's formula on each piece, exact).
+fn cut_view(cut: &OutsideCut, n: DVec3) -> f64 {
+    use crate::light::lambert::loop_projected_solid_angle;
+    let nm = DVec3::new(n.x, n.y, -n.z); // the ground's pieces are the mirror image's sky
+    let view = |pieces: &[SkyPiece], n: DVec3| -> f64 {
+        pieces
+            .iter()
+            .map(|p| {
+                let rel: Vec<DVec3> = p.polygon.iter().map(|&q| p.face.direction(q)).collect();
+                loop_projected_solid_angle(&rel, n).abs()
+            })
+            .sum()
     };
+    view(&cut.sky, n) + view(&cut.ground, nm)
+}
+
+/// Calls `f(ω, c)` for the quadrature nodes of the visible upper (`ground` false) or lower
+/// hemisphere (`pieces`, of the receiver at `p`, normal `n`): ω the real direction,
+/// c = τ(ω) (n·ω)⁺ dω (sr), τ the transmittance of the panes crossed.
+fn for_each_node(
+    occ: Option<&Occluders>,
+    pieces: Vec<SkyPiece>,
+    p: DVec3,
+    n: DVec3,
+    ground: bool,
+    mut f: impl FnMut(DVec3, f64),
+) {
     let real = |w: DVec3| {
         if ground {
             DVec3::new(w.x, w.y, -w.z)
@@ -84,7 +123,6 @@ pub(super) fn for_each_node(
             f(w, c * dw * tau);
         }
     }
-    Ok(())
 }
 
 /// The panes crossed by every ray from `o` through the sky piece (its corners' real
@@ -115,10 +153,23 @@ pub(super) fn sky_and_ground(
     max_pieces: usize,
     out: &mut [f64],
 ) -> Result<f64, Fragmented> {
-    for_each_node(occ, p, n, false, max_pieces, |w, c| grid.splat(w, c, out))?;
+    let cut = cut_outside(occ, p, n, max_pieces)?;
+    Ok(sky_and_ground_of(occ, grid, cut, p, n, out))
+}
+
+/// [`sky_and_ground`] over the receiver's cut `cut` (of [`cut_outside`]).
+fn sky_and_ground_of(
+    occ: Option<&Occluders>,
+    grid: &SkyGrid,
+    cut: OutsideCut,
+    p: DVec3,
+    n: DVec3,
+    out: &mut [f64],
+) -> f64 {
+    for_each_node(occ, cut.sky, p, n, false, |w, c| grid.splat(w, c, out));
     let mut g = 0.0;
-    for_each_node(occ, p, n, true, max_pieces, |_, c| g += c)?;
-    Ok(g)
+    for_each_node(occ, cut.ground, p, n, true, |_, c| g += c);
+    g
 }
 
 /// The direct illuminance on a receiver from a point-like sun of unit normal illuminance
@@ -158,28 +209,20 @@ pub(super) fn patch_points(v: &[DVec3; 3], points: usize) -> Vec<DVec3> {
 /// fraction of the larger ([`PatchPoints::Adaptive`]).
 pub const PATCH_RULES_TOLERANCE: f64 = 0.01;
 
-/// The projected solid angle (sr) of the outside, sky and ground, that a receiver at `p`
-/// (normal `n`) sees past `occ`, panes' transmittance left out; `None` where the view is too
-/// fragmented to cut exactly.
-fn outside_view(occ: &Occluders, p: DVec3, n: DVec3, max_pieces: usize) -> Option<f64> {
-    let sky = occ.visible_sky(p, n, max_pieces)?.projected_solid_angle(n);
-    let nm = DVec3::new(n.x, n.y, -n.z); // the ground's pieces are the mirror image's sky
-    let ground = occ
-        .visible_ground(p, n, max_pieces)?
-        .projected_solid_angle(nm);
-    Some(sky + ground)
-}
-
 /// Views of the outside below this, sr, count as none: a point in the plane of a pane
 /// (on the window's own wall) gets a rounding residue of its projected solid angle.
 const VIEW_FLOOR_SR: f64 = 1e-9;
+
+/// The panes' closed-form view stands for the exact cut's where the two agree to this
+/// fraction (they agree to rounding, about 1e-12, where nothing but the panes is seen).
+const SAME_VIEW: f64 = 1e-6;
 
 /// The projected solid angle (sr) of the panes' triangles seen by a receiver at `p` (normal
 /// `n`), occlusion left out (Lambert's formula in closed form, clipped to the receiver's
 /// horizon), split at its horizontal plane: (the part above it, the sky's directions; the
 /// part below, the ground's). In a room whose only openings are its glazed panes, seen
-/// unobstructed, the sum is the view of the outside that [`outside_view`] cuts exactly,
-/// without a cut.
+/// unobstructed, the sum is the view of the outside that [`cut_view`] takes on the exact
+/// cut, without a cut.
 fn panes_view(panes: &crate::glazing::Panes, p: DVec3, n: DVec3) -> (f64, f64) {
     use crate::geometry::polygon::clip_loop;
     use crate::light::lambert::polygon_projected_solid_angle;
@@ -200,6 +243,12 @@ fn panes_view(panes: &crate::glazing::Panes, p: DVec3, n: DVec3) -> (f64, f64) {
     (floor(sky), floor(ground))
 }
 
+/// The sum of [`panes_view`]'s two parts, sr.
+fn panes_total(panes: &crate::glazing::Panes, p: DVec3, n: DVec3) -> f64 {
+    let (s, g) = panes_view(panes, p, n);
+    s + g
+}
+
 /// Whether the views `c` (at the centroid) and `g` (the Gauss points' mean) differ by more
 /// than [`PATCH_RULES_TOLERANCE`] of the larger.
 fn differ(c: f64, g: f64) -> bool {
@@ -209,51 +258,110 @@ fn differ(c: f64, g: f64) -> bool {
 /// Where a patch's direct light is taken ([`rule_points`]).
 #[derive(Clone, Debug, PartialEq)]
 pub(super) struct RulePoints {
-    /// The points (m) of the sun nodes' rays and of the sky and ground quadrature, each of
-    /// weight 1/len.
+    /// The points (m) of the sky and ground quadrature, each of weight 1/len.
     pub points: Vec<DVec3>,
+    /// The points (m) of the sun nodes' rays, each of weight 1/len: the adaptive rule casts
+    /// them from the Gauss points on every patch (rays are cheap, and a shadow line of the
+    /// sun, which no view of the outside shows, may cross any patch).
+    pub sun: Vec<DVec3>,
+    /// The exact cuts of the outside at `points` where the rule has made them already (the
+    /// adaptive rule's indicator), else empty: [`patch_direct`] cuts the others.
+    cuts: Vec<OutsideCut>,
 }
 
-/// The adaptive rule with panes: `None` (the centroid) where the panes' view at the centroid
-/// and the Gauss points' mean do not [`differ`]; else the Gauss points (their own
-/// quadrature of the sky, the ground and the sun nodes).
-fn panes_rule(panes: &crate::glazing::Panes, v: &[DVec3; 3], n: DVec3) -> Option<RulePoints> {
+/// Whether the panes' closed-form view ([`panes_view`]) is the patch's view of the outside
+/// at every point of the patch of vertices `v` (normal `n`, centroid `c`, the exact cut's
+/// view `exact` there, sr): the two agree at the centroid (no opening without glass is
+/// seen, no pane is partly hidden there), and no occluder may stand between a point of the
+/// patch and a pane in front of it, or beyond that pane ([`super::view_hull`]).
+fn panes_tell(
+    occ: &Occluders,
+    panes: &crate::glazing::Panes,
+    v: &[DVec3; 3],
+    n: DVec3,
+    exact: f64,
+) -> bool {
     let c = patch_points(v, 1)[0];
-    let points = patch_points(v, 3);
-    let (sc, gc) = panes_view(panes, c, n);
-    let mean: f64 = points
+    let closed = panes_total(panes, c, n);
+    if (closed - exact).abs() > SAME_VIEW * closed.max(exact) + VIEW_FLOOR_SR {
+        return false;
+    }
+    let tol = 1e-9 * (v[1] - v[0]).length().max((v[2] - v[0]).length());
+    let in_front =
+        |t: &crate::geometry::bvh::Triangle| t.vertices().iter().any(|&w| n.dot(w - c) > tol);
+    !panes
+        .triangles()
         .iter()
-        .map(|&x| {
-            let (s, g) = panes_view(panes, x, n);
-            (s + g) / 3.0
-        })
-        .sum();
-    differ(sc + gc, mean).then_some(RulePoints { points })
+        .filter(|t| in_front(t))
+        .any(|t| super::view_hull::may_hide_pane(occ, v, t))
 }
 
-/// Whether the adaptive rule takes the Gauss points on the patch of vertices `v` (normal
-/// `n`) of a scene without panes: its view of the outside cut exactly ([`outside_view`]) at
-/// the centroid and the Gauss points' mean [`differ`]. A view too fragmented to cut at some
-/// point keeps the centroid (whose own cut decides the error).
-fn varies_over(occ: &Occluders, v: &[DVec3; 3], n: DVec3, max_pieces: usize) -> bool {
-    let view = |x: DVec3| outside_view(occ, x, n, max_pieces);
-    let Some(c) = view(patch_points(v, 1)[0]) else {
-        return false;
+/// Whether the panes' closed-form view at the centroid of the patch of vertices `v`
+/// (normal `n`) and the Gauss points' mean [`differ`].
+fn panes_vary(panes: &crate::glazing::Panes, v: &[DVec3; 3], n: DVec3) -> bool {
+    let c = panes_total(panes, patch_points(v, 1)[0], n);
+    let mean: f64 = patch_points(v, 3)
+        .iter()
+        .map(|&x| panes_total(panes, x, n) / 3.0)
+        .sum();
+    differ(c, mean)
+}
+
+/// The exact cuts at the Gauss points of the patch of vertices `v` (normal `n`) where their
+/// mean view of the outside and the centroid's (`at_centroid`, sr) [`differ`]; `None` where
+/// they do not, or where some point's view is too fragmented to cut (the centroid is kept,
+/// whose own cut decides the error).
+fn varies_over(
+    occ: &Occluders,
+    v: &[DVec3; 3],
+    n: DVec3,
+    at_centroid: f64,
+    max_pieces: usize,
+) -> Option<Vec<OutsideCut>> {
+    let cuts = patch_points(v, 3)
+        .into_iter()
+        .map(|x| cut_outside(Some(occ), x, n, max_pieces).ok())
+        .collect::<Option<Vec<_>>>()?;
+    let mean = cuts.iter().map(|k| cut_view(k, n)).sum::<f64>() / 3.0;
+    differ(at_centroid, mean).then_some(cuts)
+}
+
+/// The adaptive rule on the patch of vertices `v` (normal `n`): the exact cut of the
+/// outside at the centroid; where the panes' closed-form view stands for it over the whole
+/// patch ([`panes_tell`]), the Gauss points if that view varies ([`panes_vary`]); elsewhere
+/// (no panes, an occluder in the view, an opening without glass) the Gauss points if the
+/// exact cuts' views vary ([`varies_over`]). The cuts made are kept for the quadrature.
+fn adaptive_points(occ: &Occluders, v: &[DVec3; 3], n: DVec3, max_pieces: usize) -> RulePoints {
+    let centroid = patch_points(v, 1);
+    let Ok(cut) = cut_outside(Some(occ), centroid[0], n, max_pieces) else {
+        return RulePoints {
+            points: centroid,
+            sun: patch_points(v, 3),
+            cuts: Vec::new(), // patch_direct's own cut reports the error
+        };
     };
-    let mut sum = 0.0;
-    for x in patch_points(v, 3) {
-        match view(x) {
-            Some(u) => sum += u,
-            None => return false,
-        }
+    let view = cut_view(&cut, n);
+    let gauss = match occ.panes() {
+        Some(g) if panes_tell(occ, g, v, n, view) => panes_vary(g, v, n).then(Vec::new),
+        _ => varies_over(occ, v, n, view, max_pieces),
+    };
+    match gauss {
+        Some(cuts) => RulePoints {
+            points: patch_points(v, 3),
+            sun: patch_points(v, 3),
+            cuts,
+        },
+        None => RulePoints {
+            points: centroid,
+            sun: patch_points(v, 3),
+            cuts: vec![cut],
+        },
     }
-    differ(c, sum / 3.0)
 }
 
 /// The points of the patch of vertices `v` (normal `n`) at which `rule` takes its direct
 /// light. The adaptive rule keeps the centroid on an unobstructed patch (it sees the same
-/// outside everywhere); with panes it decides by [`panes_rule`], without by [`varies_over`]
-/// (the Gauss points' own quadrature where it refines).
+/// outside everywhere), else decides by [`adaptive_points`].
 pub(super) fn rule_points(
     occ: Option<&Occluders>,
     v: &[DVec3; 3],
@@ -263,15 +371,13 @@ pub(super) fn rule_points(
 ) -> RulePoints {
     let at = |points| RulePoints {
         points: patch_points(v, points),
+        sun: patch_points(v, points),
+        cuts: Vec::new(),
     };
     match (rule, occ) {
         (PatchPoints::Centroid, _) | (PatchPoints::Adaptive, None) => at(1),
         (PatchPoints::Gauss, _) => at(3),
-        (PatchPoints::Adaptive, Some(o)) => match o.panes() {
-            Some(g) => panes_rule(g, v, n).unwrap_or_else(|| at(1)),
-            None if varies_over(o, v, n, max_pieces) => at(3),
-            None => at(1),
-        },
+        (PatchPoints::Adaptive, Some(o)) => adaptive_points(o, v, n, max_pieces),
     }
 }
 
@@ -283,28 +389,34 @@ pub(super) fn patch_direct(
     occ: Option<&Occluders>,
     grid: &SkyGrid,
     sun: &[DVec3],
-    at: &RulePoints,
+    at: RulePoints,
     n: DVec3,
     max_pieces: usize,
     row: &mut [f64],
     sun_row: &mut [f64],
 ) -> Result<(), Fragmented> {
     let ki = grid.len();
+    let mut cuts = at.cuts.into_iter();
     for &x in &at.points {
-        row[ki] += sky_and_ground(occ, grid, x, n, max_pieces, &mut row[..ki])?;
+        let cut = match cuts.next() {
+            Some(k) => k,
+            None => cut_outside(occ, x, n, max_pieces)?,
+        };
+        row[ki] += sky_and_ground_of(occ, grid, cut, x, n, &mut row[..ki]);
     }
-    let w = 1.0 / at.points.len() as f64;
     if at.points.len() > 1 {
+        let w = 1.0 / at.points.len() as f64;
         row[..=ki].iter_mut().for_each(|r| *r *= w);
     }
     let mut at_point = vec![0.0; sun.len()];
-    for &x in &at.points {
+    for &x in &at.sun {
         sun_nodes(occ, sun, x, n, &mut at_point);
         for (o, s) in sun_row.iter_mut().zip(&at_point) {
             *o += s;
         }
     }
-    if at.points.len() > 1 {
+    if at.sun.len() > 1 {
+        let w = 1.0 / at.sun.len() as f64;
         sun_row.iter_mut().for_each(|r| *r *= w);
     }
     Ok(())
@@ -607,7 +719,7 @@ mod tests {
             (DVec3::new(3.8, 0.0, 0.4), DVec3::Y),
         ];
         for (p, n) in cases {
-            let exact = outside_view(&occ, p, n, 20_000).unwrap();
+            let exact = cut_view(&cut_outside(Some(&occ), p, n, 20_000).unwrap(), n);
             let (s, g) = panes_view(panes, p, n);
             let closed = s + g;
             assert!(
@@ -647,7 +759,7 @@ mod tests {
                 Some(&occ),
                 &grid,
                 &[],
-                at,
+                at.clone(),
                 DVec3::Z,
                 20_000,
                 &mut row,
@@ -659,7 +771,7 @@ mod tests {
         let at = rule_points(Some(&occ), &v, DVec3::Z, PatchPoints::Adaptive, 20_000);
         let gauss = rule_points(Some(&occ), &v, DVec3::Z, PatchPoints::Gauss, 20_000);
         let centroid = rule_points(Some(&occ), &v, DVec3::Z, PatchPoints::Centroid, 20_000);
-        assert_eq!(at, gauss);
+        assert_eq!(at.points, gauss.points);
         let (s, sc) = (direct(&at), direct(&centroid));
         assert_eq!(s, direct(&gauss));
         let (sum, sum_c) = (s.iter().sum::<f64>(), sc.iter().sum::<f64>());

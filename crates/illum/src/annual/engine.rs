@@ -3,7 +3,7 @@
 
 use super::coefficients::{patch_direct, rule_points, sky_and_ground, Fragmented, SunNodes};
 use super::hours::{fill_indirect_sky, hours, Hour, Layout, LitHour, Multipliers};
-use super::options::AnnualOptions;
+use super::options::{AnnualOptions, PatchPoints};
 use super::product::{Block, HourGroups};
 use crate::illuminance::Receiver;
 use crate::progress::{Cancelled, Progress};
@@ -99,6 +99,8 @@ struct Indirect {
     /// light no patch (a sky node no patch sees, a sun node on which no hour's sun weighs):
     /// their exitance is zero and their columns stay +0.
     columns: Vec<usize>,
+    /// The patches that the adaptive rule took at their Gauss points (0 under the others).
+    refined: usize,
 }
 
 /// Everything an annual run shares between sensors, computed once (`Send + Sync`): any
@@ -369,24 +371,26 @@ impl AnnualPrepared {
         progress.add_work((patches.len() + basis) as u64);
         let suns = self.sun_columns();
         let sun_dirs: Vec<DVec3> = suns.iter().map(|&k| l.sun.dirs[k]).collect();
-        // Per patch: its direct coefficients for each basis function.
-        let direct: Vec<Vec<f64>> = patches
+        // Per patch: its direct coefficients for each basis function, and whether the
+        // adaptive rule refined it.
+        let rule = self.options.patch_direct_points;
+        let rows: Vec<(Vec<f64>, bool)> = patches
             .par_iter()
             .map(|p| {
                 let mut row = vec![0.0; basis];
                 if t.on_pane(p) {
                     progress.tick(1);
-                    return Ok(row); // a pane reflects only the other patches' light
+                    return Ok((row, false)); // a pane reflects only the other patches' light
                 }
-                let rule = self.options.patch_direct_points;
                 let pts = rule_points(occ, &p.v, p.normal, rule, self.max_pieces);
+                let refined = rule == PatchPoints::Adaptive && pts.points.len() > 1;
                 let mut sun = vec![0.0; sun_dirs.len()];
                 let (grid, out) = (&l.indirect, &mut row[..=ki]);
                 patch_direct(
                     occ,
                     grid,
                     &sun_dirs,
-                    &pts,
+                    pts,
                     p.normal,
                     self.max_pieces,
                     out,
@@ -396,9 +400,11 @@ impl AnnualPrepared {
                     row[ki + 1 + k] = v;
                 }
                 progress.tick(1);
-                Ok(row)
+                Ok((row, refined))
             })
             .collect::<Result<_, Fragmented>>()?;
+        let refined = rows.iter().filter(|r| r.1).count();
+        let direct: Vec<Vec<f64>> = rows.into_iter().map(|r| r.0).collect();
         let columns: Vec<usize> = (0..basis)
             .filter(|&b| direct.iter().any(|r| r[b] != 0.0))
             .collect();
@@ -411,6 +417,7 @@ impl AnnualPrepared {
             transfer: t,
             exitance,
             columns,
+            refined,
         })
     }
 
@@ -463,6 +470,14 @@ impl AnnualPrepared {
         self.indirect
             .as_ref()
             .map_or(0, |i| i.transfer.patches().len())
+    }
+
+    /// Interreflection patches whose direct light the adaptive rule
+    /// (`patch_direct_points = "adaptive"`) took at the three Gauss points, of
+    /// [`AnnualPrepared::patch_count`]; `None` under the other rules.
+    pub fn refined_patch_count(&self) -> Option<usize> {
+        (self.options.patch_direct_points == PatchPoints::Adaptive)
+            .then(|| self.indirect.as_ref().map_or(0, |i| i.refined))
     }
 
     /// The options.

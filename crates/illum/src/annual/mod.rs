@@ -52,6 +52,7 @@ mod options;
 mod product;
 mod results;
 pub mod sky_grid;
+mod view_hull;
 
 pub use coefficients::{daylight_coefficients, DaylightCoefficients, Fragmented};
 pub use engine::{prepare, sensors, AnnualError, AnnualPrepared, Hourly, SensorGroup};

@@ -68,8 +68,7 @@ pub struct AnnualOptions {
     /// Photometric values from Perez 1990 or from the file's illuminance fields.
     pub efficacy: EfficacySource,
     /// Where each interreflection patch's direct light (sky, ground, sun nodes) is taken:
-    /// `patch_direct_points` (docs/scene.md).
-    #[serde(skip_serializing_if = "PatchPoints::is_default")]
+    /// `patch_direct_points` (docs/scene.md), always written in results.json.
     pub patch_direct_points: PatchPoints,
 }
 
@@ -87,22 +86,18 @@ pub enum PatchPoints {
     Gauss,
     /// `patch_direct_points = "adaptive"`, the default: the Gauss points on the patches
     /// where the two rules differ, the centroid elsewhere. The indicator is the projected
-    /// solid angle of the outside that the patch sees, panes' transmittance left out: with
-    /// panes, that of the panes' triangles above the patch's horizon, occlusion left out
-    /// (Lambert's formula in closed form); without panes, that of the sky and ground cut
-    /// exactly past the room. Where the centroid's value and the Gauss points' mean differ
-    /// by more than 1 % of the larger, the patch's direct light varies faster than linearly
-    /// over it (a patch next to an opening, or large against its distance to one) and the
-    /// Gauss points are taken, with their own quadrature of the sky, the ground and the
-    /// sun nodes (docs/scene.md;
-    /// docs/benchmarks.md, the annual accuracy lines: the cost and the accuracy measured).
+    /// solid angle of the outside that the patch sees, panes' transmittance left out, at the
+    /// centroid and the Gauss points' mean: where they differ by more than 1 % of the
+    /// larger, the patch's direct light varies faster than linearly over it (a patch next to
+    /// an opening, or large against its distance to one, or crossed by an occluder's shadow
+    /// line) and the Gauss points are taken, with their own quadrature of the sky, the
+    /// ground and the sun nodes. The view is the panes' triangles' in closed form (Lambert's
+    /// formula) where that is the patch's view of the outside: it agrees with the exact cut
+    /// at the centroid (no opening without glass seen, no pane partly hidden there) and no
+    /// occluder stands between the patch and a pane or beyond the pane; elsewhere it is the
+    /// exact cut's of the sky and ground at the four points (docs/scene.md; docs/benchmarks.md,
+    /// the annual accuracy lines: the cost and the accuracy measured).
     Adaptive,
-}
-
-impl PatchPoints {
-    fn is_default(&self) -> bool {
-        *self == PatchPoints::Adaptive
-    }
 }
 
 /// Written as in the scene: 1, 3 or "adaptive".

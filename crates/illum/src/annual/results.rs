@@ -82,6 +82,11 @@ pub struct Discretisation {
     pub indirect_sun_nodes: Option<usize>,
     /// Interreflection patches.
     pub patches: usize,
+    /// Of `patches`, those whose direct light the adaptive rule (`patch_direct_points =
+    /// "adaptive"`) took at the three Gauss points (the others at the centroid; patches on
+    /// panes take none); absent under the rules 1 and 3.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub refined_patches: Option<usize>,
     /// Sensors.
     pub sensors: usize,
 }
@@ -496,6 +501,7 @@ impl<'a> Gather<'a> {
                 indirect_nodes: p.options().indirect_sky.len(),
                 indirect_sun_nodes: p.options().indirect_sun.map(|_| p.indirect_sun_nodes()),
                 patches: p.patch_count(),
+                refined_patches: p.refined_patch_count(),
                 sensors: p.sensor_count(),
             },
             grids,

@@ -90,7 +90,7 @@ pub const ANNUAL_KEYS: [SceneKey; 15] = [
         "patch_direct_points",
         "",
         "\"adaptive\"",
-        "points per interreflection patch for its direct light: \"adaptive\" (the default: the centroid, and on the patches whose view of the windows' panes varies faster than linearly the Gauss points; see below), 1 (the centroid everywhere), 3 (Gauss points everywhere, exact for a quadratic variation; more CPU)",
+        "points per interreflection patch for its direct light: \"adaptive\" (the default: the sun nodes' rays from the Gauss points on every patch; the sky and ground at the centroid, and at the Gauss points on the patches whose view of the outside varies faster than linearly; see below), 1 (the centroid everywhere), 3 (Gauss points everywhere, exact for a quadratic variation; more CPU)",
     ),
 ];
 

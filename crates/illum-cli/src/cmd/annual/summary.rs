@@ -48,14 +48,18 @@ fn period(hours: usize) -> String {
     }
 }
 
-/// The settings line's mark of `[annual] patch_direct_points` other than the default
-/// "adaptive": ", each patch's direct light at its centroid" or ", … at 3 points" (empty for
-/// the adaptive rule).
-fn patch_points(rule: PatchPoints) -> String {
+/// The settings line's statement of `[annual] patch_direct_points`: ", each patch's direct
+/// light at its centroid" (1), ", … at 3 points" (3), or for the default "adaptive" how many
+/// of the `d.patches` it took at 3 points.
+fn patch_points(rule: PatchPoints, d: &illum::annual::Discretisation) -> String {
     match rule {
         PatchPoints::Centroid => ", each patch's direct light at its centroid".to_string(),
         PatchPoints::Gauss => ", each patch's direct light at 3 points".to_string(),
-        PatchPoints::Adaptive => String::new(),
+        PatchPoints::Adaptive => format!(
+            ", each patch's direct light adaptive: at 3 points on {} of {}, the centroid elsewhere",
+            d.refined_patches.unwrap_or(0),
+            d.patches
+        ),
     }
 }
 
@@ -195,7 +199,7 @@ pub fn summary(r: &AnnualResults, reasons: &[Vec<String>]) -> String {
         d.indirect_nodes,
         d.indirect_sun_nodes
             .map_or(String::new(), |n| format!(", the sun's {n} nodes")),
-        patch_points(r.options.patch_direct_points)
+        patch_points(r.options.patch_direct_points, d)
     );
     let (da, sda_t, ase, ase_h) = (
         fixed(o.da_threshold_lx, 0),
@@ -336,6 +340,7 @@ mod tests {
                 indirect_nodes: 1,
                 indirect_sun_nodes: None,
                 patches: 1,
+                refined_patches: Some(0),
                 sensors: 96,
             },
             grids: vec![GridResults {
@@ -545,8 +550,8 @@ mod tests {
         );
     }
 
-    /// `patch_direct_points = 1` and `3` are on the settings line; the default "adaptive"
-    /// adds nothing.
+    /// The settings line states the rule: `patch_direct_points = 1` and `3`, and the default
+    /// "adaptive" with how many patches it refined.
     #[test]
     fn patch_direct_points_is_on_the_settings_line() {
         let mut r = result("Golden", 8760, 0.0, Vec::new());
@@ -558,10 +563,13 @@ mod tests {
                 .to_string()
         };
         r.options.patch_direct_points = PatchPoints::Adaptive;
+        r.discretisation.patches = 564;
+        r.discretisation.refined_patches = Some(114);
         assert_eq!(
             line(&r),
-            "sky: 1 nodes (6° grid), interreflection: 1 patches × 1 nodes"
+            "sky: 1 nodes (6° grid), interreflection: 564 patches × 1 nodes, each patch's direct light adaptive: at 3 points on 114 of 564, the centroid elsewhere"
         );
+        r.discretisation.patches = 1;
         r.options.patch_direct_points = PatchPoints::Gauss;
         assert_eq!(
             line(&r),

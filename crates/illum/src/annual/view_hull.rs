@@ -84,13 +84,16 @@ pub(super) fn may_hide_pane(occ: &Occluders, v: &[DVec3; 3], pane: &Triangle) ->
         return false; // a degenerate pane shows nothing
     }
     let pn = pn / len;
-    let side: Vec<f64> = v.iter().map(|&x| pn.dot(x - w[0])).collect();
-    let far = if side.iter().all(|&s| s > tol) {
-        -pn // the patch in front of the pane's plane: the far side is behind it
-    } else if side.iter().all(|&s| s < -tol) {
-        pn
-    } else {
-        return !side.iter().all(|&s| s.abs() <= tol); // edge-on: the pane is not seen
+    let side = v.map(|x| pn.dot(x - w[0]));
+    let (lo, hi) = (
+        side.iter().fold(0.0, |a: f64, &s| a.min(s)),
+        side.iter().fold(0.0, |a: f64, &s| a.max(s)),
+    );
+    let far = match (lo >= -tol, hi <= tol) {
+        (true, true) => return false, // the patch in the pane's plane: it does not see it
+        (true, false) => -pn,         // in front of the pane (it may touch its plane)
+        (false, true) => pn,          // behind it
+        (false, false) => return true, // across its plane: the hull test does not apply
     };
     let mut hit = false;
     // Beyond the pane: any occluder with a vertex past its plane on the far side.
@@ -125,7 +128,7 @@ mod tests {
     }
 
     /// The wall holding the pane, the floor under the patch and a side wall touching both
-    /// hide nothing; a screen between the patch and the pane does, and so does an overhang
+    /// hide nothing, also from a patch that touches the pane's wall; a screen between the patch and the pane does, and so does an overhang
     /// outside; a screen beside the view does not.
     #[test]
     fn only_what_stands_in_the_view_hides_the_pane() {
@@ -152,5 +155,11 @@ mod tests {
         assert!(hides(overhang));
         let aside = tri([5.0, 0.5, 0.0], [6.0, 0.5, 0.0], [5.5, 0.5, 1.2]);
         assert!(!hides(aside));
+        let wall = Occluders::new(vec![
+            tri([0.0, 0.0, 0.0], [3.0, 0.0, 0.0], [0.0, 0.0, 0.9]),
+            tri([0.0, 0.0, 0.0], [3.0, 0.0, 0.0], [0.0, 3.0, 0.0]),
+        ]);
+        let touching = [v[0], v[1], DVec3::new(1.5, 0.0, 0.0)];
+        assert!(!may_hide_pane(&wall, &touching, &pane));
     }
 }

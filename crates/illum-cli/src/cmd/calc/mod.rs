@@ -122,9 +122,9 @@ pub fn run(a: &CalcArgs) -> CliResult {
     match a.json.as_deref() {
         Some("-") => output::print_str(&json_text)?,
         Some(f) if streamed => {
-            let parts = json::document(&mut results).map_err(|e| CliError::input(e.to_string()))?;
+            let doc = json::document(&mut results).map_err(|e| CliError::input(e.to_string()))?;
             output::write_file_with(Path::new(f), a.force, &inputs, |w| {
-                json::write_parts(&mut *w, &parts)?;
+                doc.write(&results, &mut *w)?;
                 w.write_all(b"\n")
             })?
         }

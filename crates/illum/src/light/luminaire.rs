@@ -273,7 +273,19 @@ impl LuminaireLight {
 /// [`LuminaireLight::far_geometry`] for the point path, compiled for the row kernel's
 /// instruction sets and picked at run time: its polynomials' fused multiply-adds are then
 /// the FMA instruction, as in the kernel, not a library call each (the same bits either way).
-#[multiversion(targets("x86_64+avx2+fma", "x86_64+avx", "aarch64+neon"))]
+#[rustversion::attr(
+    since(1.89),
+    multiversion(targets(
+        "x86_64+avx512f+avx512vl+avx512dq+avx2+fma",
+        "x86_64+avx2+fma",
+        "x86_64+avx",
+        "aarch64+neon"
+    ))
+)]
+#[rustversion::attr(
+    before(1.89),
+    multiversion(targets("x86_64+avx2+fma", "x86_64+avx", "aarch64+neon"))
+)]
 fn far_geometry_point(light: &LuminaireLight, r: DVec3, n: DVec3) -> (f64, f64, f64) {
     light.far_geometry(r, n)
 }
@@ -426,8 +438,25 @@ impl LuminaireLight {
 /// [`SPAN_GAMMA`](crate::distribution::SPAN_GAMMA) × [`SPAN_C`](crate::distribution::SPAN_C)
 /// cells (the previous block's, or found once), they are interpolated together branch free
 /// ([`CellSpan::intensities`]), else looked up one by one in the table ([`CellTable`]).
-/// Gives the same bits as `far_illuminance`, for every receiver.
-#[multiversion(targets("x86_64+avx2+fma", "x86_64+avx", "aarch64+neon"))]
+/// Gives the same bits as `far_illuminance`, for every receiver: the instruction sets differ
+/// in vector width and instruction choice, not in the arithmetic (no operation is fused or
+/// approximated that the code does not write), so every version gives the same bits. With
+/// AVX-512 (compilers from Rust 1.89), 8 lanes per vector, 32 registers and mask registers
+/// for the selects: `illum calc` of hall16 took 23 % less CPU time than with AVX2 on the
+/// project's AMD EPYC (Zen 5).
+#[rustversion::attr(
+    since(1.89),
+    multiversion(targets(
+        "x86_64+avx512f+avx512vl+avx512dq+avx2+fma",
+        "x86_64+avx2+fma",
+        "x86_64+avx",
+        "aarch64+neon"
+    ))
+)]
+#[rustversion::attr(
+    before(1.89),
+    multiversion(targets("x86_64+avx2+fma", "x86_64+avx", "aarch64+neon"))
+)]
 fn far_field_row(
     light: &LuminaireLight,
     cells: &CellTable,

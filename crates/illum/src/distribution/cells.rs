@@ -338,9 +338,11 @@ impl CellTable {
                 i0
             }
         };
+        // Once per span, not per node (an integer division).
+        let c_cells = self.quads.len() / self.gamma_cells;
         for p in 0..=span.kc {
             for k in 0..=kg {
-                span.v[p][k] = self.node_value(i0 + p, j0 + k, span.kc == 0);
+                span.v[p][k] = self.node_value(i0 + p, j0 + k, span.kc == 0, c_cells);
             }
         }
         Some(span)
@@ -357,9 +359,9 @@ impl CellTable {
     }
 
     /// The intensity at C node i and γ node j (i = 0 for a rotationally symmetric table),
-    /// cd, read from the cells' corners.
-    fn node_value(&self, i: usize, j: usize, rotational: bool) -> f64 {
-        let c_cells = self.quads.len() / self.gamma_cells;
+    /// cd, read from the cells' corners; `c_cells`: the cells along C (`quads` / γ cells).
+    #[inline(always)]
+    fn node_value(&self, i: usize, j: usize, rotational: bool, c_cells: usize) -> f64 {
         let ci = if rotational { 0 } else { i.min(c_cells - 1) };
         let cj = j.min(self.gamma_cells - 1);
         let q = &self.quads[ci * self.gamma_cells + cj];

@@ -1,7 +1,8 @@
 //! Hierarchical radiosity (`[calc] interreflection_solver = "hierarchical"`) against exact
 //! answers and against the full solver: a closed box's flux balance and the enclosure
 //! formula, two parallel plates against the closed form of their form factor (Howell C-11),
-//! the office example against the full solution, and the same bits twice.
+//! the office example and a room split by a partition against the full solution, and the
+//! same bits twice.
 
 use glam::DVec3;
 use illum::geometry::bvh::Triangle;
@@ -224,8 +225,8 @@ fn hierarchical_solution_is_deterministic() {
 /// plane is not, so the lattice interpolation (`Solution::gather_grid_interpolated`, through
 /// `Prepared::evaluate`) serves it. Against the exact gather at every point: within 2.5 % of
 /// the grid's mean indirect illuminance at worst and 0.4 % on average, the tolerances of the
-/// full solver's fine grids (`tests/radiosity.rs`; measured 1.43 % and 0.084 % of 59.0 lx,
-/// 2 893 of the 6 144 points gathered exactly).
+/// full solver's fine grids (`tests/radiosity.rs`; measured 1.01 % and 0.077 % of 59.0 lx,
+/// 3 046 of the 6 144 points gathered exactly).
 #[test]
 fn hierarchical_fine_grid_is_interpolated_within_its_tolerance() {
     use illum::calc::prepare;
@@ -279,4 +280,111 @@ fn hierarchical_fine_grid_is_interpolated_within_its_tolerance() {
         exact.len()
     );
     assert!(worst < 2.5e-2 && mean_err < 4e-3, "{worst} {mean_err}");
+}
+
+/// The review's room: 16 × 8 m, 2.8 m high, split at x = 8 m by a full-height partition
+/// (x 7.95–8.05 m) that leaves a 1 m gap at y 7–8 m (a door); 16 downlights in the left half.
+const PARTITIONED: &str = r#"
+[scene]
+name = "partitioned room"
+
+[[array]]
+name = "DL"
+file = "downlight.ies"
+corner = [1.0, 1.0, 2.75]
+count = [4, 4]
+spacing = [2.0, 2.0]
+
+[[room]]
+name = "room"
+floor = [[0.0, 0.0], [16.0, 0.0], [16.0, 8.0], [0.0, 8.0]]
+height = 2.8
+reflectance = { floor = 0.2, walls = 0.5, ceiling = 0.7 }
+
+[[box]]
+name = "partition"
+min = [7.95, 0.0, 0.0]
+max = [8.05, 7.0, 2.8]
+reflectance = 0.5
+
+[calc]
+interreflection = true
+max_patch_area = PATCH
+tolerance = 1e-6
+"#;
+
+/// The partitioned room solved by `solver` with patches of at most `patch` m²: the solution
+/// and the dark half's indirect light at 0.8 m on a 16 × 16 grid (x 8.05–16 m, y 0–8 m).
+fn partitioned(solver: Solver, patch: f64) -> (Solution, Vec<f64>) {
+    use illum::calc::{prepare, Options};
+    let text = PARTITIONED.replace("PATCH", &patch.to_string());
+    let mut scene = illum::scene::parse(
+        &text,
+        "partitioned.toml".as_ref(),
+        "../../examples".as_ref(),
+    )
+    .expect("scene");
+    scene.calc.radiosity.solver = solver;
+    let prepared = prepare(&scene, &Options::default()).expect("prepared");
+    let sol = prepared.solution().expect("a solution").clone();
+    let occ = prepared.occluders().expect("occluders");
+    let ind = (0..16)
+        .flat_map(|j| (0..16).map(move |i| (i, j)))
+        .map(|(i, j)| {
+            let r = illum::illuminance::Receiver {
+                position: p(
+                    8.05 + 7.95 * (i as f64 + 0.5) / 16.0,
+                    8.0 * (j as f64 + 0.5) / 16.0,
+                    0.8,
+                ),
+                normal: DVec3::Z,
+            };
+            sol.indirect_at(&r, occ)
+        })
+        .collect();
+    (sol, ind)
+}
+
+/// The review's case (issue 21): in the partitioned room the dark half is lit only through
+/// the gap, and a cluster that an occluder divides (the patches of wall 0, the floor or the
+/// ceiling on both sides of the partition) must not carry the bright side's light to its
+/// dark patches. With patches of at most 1 m² (1 593),
+/// both solvers converged (tolerance 10⁻⁶): the dark half's mean indirect illuminance at
+/// 0.8 m within 1 % of the full solver's, every grid point within 8 %, and the mean total
+/// illuminance of each surface's dark part within 1.5 % (measured −0.03 %, 6.5 %, +0.45 % on
+/// wall 0; at 1b6b027 +0.20 %, 10.0 %, +5.7 % on wall 0, its patches beside the partition
+/// lit through clusters that straddle it).
+#[test]
+fn hierarchical_light_behind_a_partition_matches_the_full_solution() {
+    let (full, a) = partitioned(Solver::Full, 1.0);
+    let (hier, b) = partitioned(Solver::Hierarchical, 1.0);
+    assert_eq!(full.patches, hier.patches);
+    let mean = |v: &[f64]| v.iter().sum::<f64>() / v.len() as f64;
+    let bias = mean(&b) / mean(&a) - 1.0;
+    let worst = a
+        .iter()
+        .zip(&b)
+        .map(|(x, y)| (y / x - 1.0).abs())
+        .fold(0.0, f64::max);
+    eprintln!(
+        "dark half: bias {bias:+.3e}, worst {worst:.3e} of {:.3} lx",
+        mean(&a)
+    );
+    let mut parts = std::collections::BTreeMap::<usize, (f64, f64)>::new();
+    for (i, q) in full.patches.iter().enumerate() {
+        if q.centroid().x > 8.05 {
+            let e = parts.entry(q.surface).or_default();
+            e.0 += q.area * full.total[i];
+            e.1 += q.area * hier.total[i];
+        }
+    }
+    let parts: Vec<(usize, f64)> = parts.iter().map(|(&s, &(x, y))| (s, y / x - 1.0)).collect();
+    eprintln!("dark parts of the surfaces, relative: {parts:?}");
+    assert!(a.iter().all(|&x| x > 0.0) && mean(&a) > 0.5, "{}", mean(&a));
+    assert!(
+        bias.abs() < 0.01 && worst < 0.08,
+        "bias {bias:+.3e}, worst {worst:.3e}"
+    );
+    assert!(parts.len() >= 5, "{parts:?}");
+    assert!(parts.iter().all(|s| s.1.abs() < 0.015), "{parts:?}");
 }

@@ -3,7 +3,10 @@
 //! is linked by one estimated factor, a near pair is split (the larger node first), and two
 //! near patches get the full solver's factor. Visibility of a link is the fraction of a few
 //! shadow rays between its nodes' patches; a partly hidden link that carries much light (its
-//! factor × the source's estimated exitance × the receiver's area: the BF oracle) is split.
+//! factor × the source's estimated exitance × the receiver's area: the BF oracle) is split,
+//! and so is every link of a node that an occluder divides ([`Tree::mark_divided`]: a floor
+//! or wall running past a partition), whatever it carries: its patches on either side would
+//! share one value, the dark side lit as the bright one.
 
 use super::tree::{Node, Tree};
 use crate::radiosity::form_factor::{patch_form_factor, point_factor, visibility};
@@ -161,7 +164,8 @@ impl Linker<'_> {
             let v = self.visibility(nr, ns);
             let partial = v > 0.0 && v < 1.0;
             let flux = nr.area * f * self.estimate[s as usize];
-            if !partial || flux <= self.flux_limit {
+            let divided = nr.divided || ns.divided;
+            if !divided && (!partial || flux <= self.flux_limit) {
                 return if v > 0.0 {
                     vec![(r, s, f * v, f64::NAN)]
                 } else {

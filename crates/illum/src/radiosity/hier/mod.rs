@@ -11,7 +11,11 @@
 //!   of up to four shadow rays between them that arrive; nearer pairs are split; two near
 //!   patches get the full solver's factor (and each patch's such links are scaled, as the full
 //!   solver's rows are, to their centroid factors' sum). A partly hidden link carrying more than 10⁻⁵ of the
-//!   flux the patches reflect first-hand (its BF estimate) is split as well.
+//!   flux the patches reflect first-hand (its BF estimate) is split as well, and a link of a
+//!   flat node that an occluder divides (`tree.rs`: the shadow ray between its halves is
+//!   blocked) is always split: in a 16 × 8 m room split by a partition with a 1 m gap, such
+//!   clusters of the floor and walls running past the partition lit the dark side's patches
+//!   beside it as the bright side's (wall 0 there +27 %, the dark half's indirect +4.8 %).
 //! - here: the solution by Jacobi sweeps over the links with push–pull (each node gathers
 //!   from the sources' area-mean weighted exitance; what it gathers is pushed to its
 //!   patches), each sweep followed by the full solver's coarse correction per surface side
@@ -148,7 +152,8 @@ pub(super) fn solve(
 ) -> Result<Solution, RadiosityError> {
     let (patches, d3) = (mesh.patches, mesh.direct);
     let direct: Vec<f64> = d3.iter().map(|d| (d[0] + d[1] + d[2]) / 3.0).collect();
-    let tree = Tree::new(&patches);
+    let mut tree = Tree::new(&patches);
+    tree.mark_divided(&patches, occ);
     let mean_direct = patches
         .iter()
         .zip(&direct)

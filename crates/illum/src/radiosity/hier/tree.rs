@@ -5,6 +5,7 @@
 //! for whole-node culling).
 
 use crate::radiosity::Patch;
+use crate::shadow::Occluders;
 use glam::DVec3;
 
 /// No child.
@@ -35,6 +36,10 @@ pub(super) struct Node {
     pub(super) kids: [u32; 2],
     /// Parent (`NONE` for a root).
     pub(super) parent: u32,
+    /// Whether an occluder may stand between some of its patches ([`Tree::mark_divided`]):
+    /// then neither a link nor the gather takes the node whole where its parts may be seen
+    /// differently (a floor running under a partition, lit on one side only).
+    pub(super) divided: bool,
 }
 
 impl Node {
@@ -136,6 +141,30 @@ impl Tree {
         id
     }
 
+    /// Marks the nodes an occluder divides: an inner node is divided when one of its kids
+    /// is, or when its patches lie in one plane and the shadow ray between its kids' middle
+    /// patches (from just in front of one to just in front of the other) is blocked (a
+    /// floor under a partition). Nodes of several planes are not tested: the ray between a
+    /// desk top and the floor below it is blocked by the desk itself, and splitting every
+    /// such cluster made the large floor plate's run 2.4 times as costly in CPU time.
+    pub(super) fn mark_divided(&mut self, patches: &[Patch], occ: &Occluders) {
+        let eps = occ.epsilon();
+        for k in (0..self.nodes.len()).rev() {
+            let kids = self.nodes[k].kids;
+            if kids[0] == NONE {
+                continue;
+            }
+            let node = &self.nodes[k];
+            let [a, b] = kids.map(|c| &self.nodes[c as usize]);
+            let [pa, pb] = [a, b].map(|c| &patches[self.reps(c, 1).next().unwrap_or(0)]);
+            let flat = node.normal.is_some() && node.plane[1] - node.plane[0] <= eps;
+            let blocked =
+                flat && occ.blocked(pa.centroid(), pa.normal, pb.centroid() + pb.normal * eps);
+            let divided = a.divided || b.divided || blocked;
+            self.nodes[k].divided = divided;
+        }
+    }
+
     /// Up to `k` patches spread over the node's range (its order is spatially coherent).
     pub(super) fn reps(&self, node: &Node, k: usize) -> impl Iterator<Item = usize> + '_ {
         let (a, n) = (node.first as usize, (node.last - node.first) as usize);
@@ -177,5 +206,6 @@ fn summary(patches: &[Patch], ids: &[u32], a: usize, b: usize, parent: u32) -> N
         last: b as u32,
         kids: [NONE; 2],
         parent,
+        divided: false,
     }
 }

@@ -134,6 +134,24 @@ fn out_directory_files() {
     }
     let svg = std::fs::read_to_string(d.join("workplane_isolux.svg")).unwrap();
     assert!(svg.contains("Eavg") && svg.contains("<polyline"));
+    // The plan's title gives lux to 0.1 lx, as the summary does: whole lux would read an
+    // emergency floor's Emin 1.4 lx as "Emin 1" against EN 1838's 1 lx.
+    let doc: serde_json::Value =
+        serde_json::from_slice(&std::fs::read(d.join("results.json")).unwrap()).unwrap();
+    let g = doc["grids"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .find(|g| g["name"] == "workplane")
+        .unwrap();
+    let stat = |k: &str| g[k].as_f64().unwrap();
+    let title = format!(
+        "Eavg {:.1} lx, Emin {:.1}, Emax {:.1}",
+        stat("mean"),
+        stat("min"),
+        stat("max")
+    );
+    assert!(svg.contains(&title), "{title} not in the isolux title");
     assert_eq!(
         &std::fs::read(d.join("workplane_false_colour.png")).unwrap()[..4],
         b"\x89PNG"

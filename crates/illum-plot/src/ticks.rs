@@ -1,4 +1,4 @@
-//! "Nice" axis ticks: steps of 1, 2 or 5 × 10ᵏ.
+//! "Nice" axis ticks: steps of 1, 2, 2.5 or 5 × 10ᵏ.
 
 /// Ticks covering [lo, hi] with about `target` intervals: (first, step, count).
 pub fn nice_ticks(lo: f64, hi: f64, target: usize) -> Vec<f64> {
@@ -59,17 +59,24 @@ pub fn label(v: f64, step: f64) -> String {
         let s = format!("{v:.2e}");
         return s.replace(".00e", "e").replace("0e", "e");
     }
-    let decimals = if step >= 1.0 {
-        0
-    } else {
-        (-step.log10()).ceil().max(0.0) as usize + 1
-    };
+    let decimals = step_decimals(step);
     let s = format!("{v:.decimals$}");
     if s.contains('.') {
         s.trim_end_matches('0').trim_end_matches('.').to_string()
     } else {
         s
     }
+}
+
+/// The decimals a multiple of `step` needs: 1 for a step of 2.5 (ticks 7.5, 12.5), 2 for 0.25,
+/// 0 for 2 or 50.
+fn step_decimals(step: f64) -> usize {
+    (0..15)
+        .find(|&d| {
+            let scaled = step.abs() * 10f64.powi(d as i32);
+            (scaled - scaled.round()).abs() <= 1e-9 * scaled
+        })
+        .unwrap_or(15)
 }
 
 #[cfg(test)]
@@ -91,5 +98,18 @@ mod tests {
         assert_eq!(label(500.0, 50.0), "500");
         assert_eq!(label(2.5e7, 1e7), "25000000");
         assert_eq!(label(2.5e8, 1e8), "2.5e8");
+    }
+
+    /// A step of 2.5 (a colour bar over 0–12.5 lx) labels its ticks 2.5, 7.5, 12.5, not "2", "8",
+    /// "12" (the labels rounded to whole numbers because the step is ≥ 1).
+    #[test]
+    fn a_step_of_two_and_a_half_keeps_its_half() {
+        let t = nice_ticks(0.0, 12.5, 5);
+        assert_eq!(t, vec![0.0, 2.5, 5.0, 7.5, 10.0, 12.5]);
+        let labels: Vec<String> = t.iter().map(|&v| label(v, 2.5)).collect();
+        assert_eq!(labels, ["0", "2.5", "5", "7.5", "10", "12.5"]);
+        assert_eq!(label(0.75, 0.25), "0.75");
+        assert_eq!(label(250.0, 25.0), "250");
+        assert_eq!(label(0.3, 0.1), "0.3");
     }
 }

@@ -464,7 +464,7 @@ fn shown(g: &CalcGrid, r: &GridResults, unit: &str) -> (Vec<f64>, String, String
                 df.mean_percent,
                 df.min_percent,
                 df.max_percent,
-                format_fixed(s.mean, 0)
+                format_fixed(s.mean, 1)
             ),
         ),
         None => (
@@ -473,9 +473,9 @@ fn shown(g: &CalcGrid, r: &GridResults, unit: &str) -> (Vec<f64>, String, String
             format!(
                 "{} — Eavg {} {unit}, Emin {}, Emax {}, U0 {:.2}, Ud {:.2}",
                 g.name,
-                format_fixed_like(s.mean, 0, s.max),
-                format_fixed_like(s.min, 0, s.max),
-                format_fixed(s.max, 0),
+                format_fixed_like(s.mean, 1, s.max),
+                format_fixed_like(s.min, 1, s.max),
+                format_fixed(s.max, 1),
                 s.u0,
                 s.ud
             ),

@@ -397,6 +397,11 @@ fn a_number_out_of_range_is_called_so() {
         e.contains("translate: must be a finite number, found inf"),
         "{e}"
     );
+    // `illum convert` words it the same way (it said "got inf").
+    let o = illum(&["convert", "1e400", "fc", "lx"]);
+    let e = stderr(&o);
+    assert_eq!(o.status.code(), Some(2), "{e}");
+    assert!(e.contains("1e400 is out of range"), "{e}");
 }
 
 /// The unknown-key hint of a `[[box]]` comes from its own keys: `colour` is not "'spectrum'
@@ -418,7 +423,7 @@ fn an_unknown_keys_hint_stays_in_its_table() {
 /// An empty or blank grid or point name is refused at its line (it wrote `grid____.csv`).
 #[test]
 fn an_empty_name_is_refused_at_its_line() {
-    for (table, name) in [("grid", "\"\""), ("point", "\"  \"")] {
+    for (table, name, what) in [("grid", "\"\"", "empty"), ("point", "\"  \"", "blank")] {
         let body = match table {
             "grid" => "corner = [0, 0, 0]\nedge1 = [1, 0, 0]\nedge2 = [0, 1, 0]\npoints = [2, 2]\n",
             _ => "position = [0, 0, 0]\n",
@@ -432,8 +437,32 @@ fn an_empty_name_is_refused_at_its_line() {
         let e = stderr(&o);
         assert_eq!(o.status.code(), Some(1), "{e}");
         assert!(
-            e.contains(&format!("{s}:7: [[{table}]] #1: name: must not be empty")),
+            e.contains(&format!("{s}:7: [[{table}]] #1: name: must not be {what}")),
             "{table}: {e}"
         );
     }
+}
+
+/// Of two misspelt keys the one first in the file is reported, in a light and in another
+/// table (the toml table iterates its keys by name, and `zoom` at line 2 lost to `intensty`
+/// at line 5).
+#[test]
+fn the_first_unknown_key_in_the_file_is_reported() {
+    let text = "[[light]]\nzoom = 1\ntype = \"point\"\nposition = [0, 0, 2]\nintensty = 100\nintensity_cd = 100\n\n[[point]]\nzeta = 1\nposition = [0, 0, 0]\naaa = 2\n";
+    let s = scene_file("first_unknown", "keys.toml", text);
+    let e = stderr(&illum(&["calc", &s]));
+    assert!(
+        e.contains(&format!("{s}:2: ")) && e.contains("'zoom'"),
+        "{e}"
+    );
+    let text = TINY.replace(
+        "position = [0, 0, 0]\n",
+        "zeta = 1\nposition = [0, 0, 0]\naaa = 2\n",
+    );
+    let s = scene_file("first_unknown_point", "keys.toml", &text);
+    let e = stderr(&illum(&["calc", &s]));
+    assert!(
+        e.contains(&format!("{s}:7: ")) && e.contains("'zeta'"),
+        "{e}"
+    );
 }

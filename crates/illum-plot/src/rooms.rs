@@ -34,6 +34,8 @@ pub struct PlanTask {
     pub surrounding: Vec<(f64, f64)>,
     /// The background's outer edge (empty: not drawn).
     pub background: Vec<(f64, f64)>,
+    /// An EN 1838 anti-panic area rather than an EN 12464-1 task area (the legend's name).
+    pub anti_panic: bool,
 }
 
 /// A polygon (closed) or polyline through `pts` (px) with a dash pattern (`dash` empty:
@@ -186,12 +188,20 @@ pub(crate) fn legend(rooms: &[PlanRoom], tasks: &[PlanTask]) -> String {
         let floors: Vec<&[(f64, f64)]> = walled.iter().map(|r| r.floor.as_slice()).collect();
         let near = tasks.iter().any(|t| shows(&t.surrounding, &floors));
         let far = tasks.iter().any(|t| shows(&t.background, &floors));
-        // Only the bands seen are named.
+        let areas = match (
+            tasks.iter().any(|t| !t.anti_panic),
+            tasks.iter().any(|t| t.anti_panic),
+        ) {
+            (true, true) => "task and anti-panic areas",
+            (false, true) => "anti-panic areas",
+            _ => "task areas",
+        };
+        // Only the bands seen are named (only task areas have them).
         parts.push(match (near, far) {
-            (true, true) => "pink: task areas (solid), their 0.5 m surroundings (dashed) and 3 m backgrounds (dotted)".into(),
-            (true, false) => "pink: task areas (solid) and their 0.5 m surroundings (dashed)".into(),
-            (false, true) => "pink: task areas (solid) and their 3 m backgrounds (dotted)".into(),
-            (false, false) => "pink: task areas".into(),
+            (true, true) => format!("pink: {areas} (solid), their 0.5 m surroundings (dashed) and 3 m backgrounds (dotted)"),
+            (true, false) => format!("pink: {areas} (solid) and their 0.5 m surroundings (dashed)"),
+            (false, true) => format!("pink: {areas} (solid) and their 3 m backgrounds (dotted)"),
+            (false, false) => format!("pink: {areas}"),
         });
     }
     parts.join("; ").replace("; \n", "\n")
@@ -311,6 +321,7 @@ mod tests {
             area: square(0.5),
             surrounding: square(1.0),
             background,
+            anti_panic: false,
         };
         let t = legend(&[], &[task(vec![])]);
         assert!(
@@ -320,6 +331,27 @@ mod tests {
         assert!(!t.contains("backgrounds"), "{t}");
         let t = legend(&[], &[task(square(4.0))]);
         assert!(t.contains("and 3 m backgrounds (dotted)"), "{t}");
+    }
+
+    /// An EN 1838 anti-panic area is called one, not a task area (the emergency example's
+    /// legend read "pink: task areas" for its hall).
+    #[test]
+    fn an_anti_panic_area_is_called_so() {
+        let square = vec![(-1.0, -1.0), (1.0, -1.0), (1.0, 1.0), (-1.0, 1.0)];
+        let panic = PlanTask {
+            label: "hall".into(),
+            area: square.clone(),
+            anti_panic: true,
+            ..PlanTask::default()
+        };
+        let t = legend(&[], std::slice::from_ref(&panic));
+        assert!(t.contains("pink: anti-panic areas"), "{t}");
+        let desk = PlanTask {
+            anti_panic: false,
+            ..panic.clone()
+        };
+        let t = legend(&[], &[desk, panic]);
+        assert!(t.contains("pink: task and anti-panic areas"), "{t}");
     }
 
     /// A background cut to the room runs along its walls, under them: not named. One that
@@ -336,6 +368,7 @@ mod tests {
             area: square(0.5),
             surrounding: square(1.0),
             background,
+            anti_panic: false,
         };
         let t = legend(std::slice::from_ref(&room), &[task(square(2.0))]);
         assert!(!t.contains("backgrounds"), "{t}");

@@ -28,16 +28,29 @@ pub struct ConvertArgs {
     pub json: bool,
 }
 
-/// A decimal number; `1,5` is answered with a hint to use a decimal point.
+/// A decimal number; `1,5` is answered with a hint to use a decimal point, and a literal
+/// beyond a double's range (`1e400`, which parses to infinity) is called out of range, as the
+/// scene reader says it.
 fn parse_value(text: &str) -> Result<f64, String> {
-    text.trim().parse::<f64>().map_err(|e| {
+    let v = text.trim().parse::<f64>().map_err(|e| {
         let comma = text.replace(',', ".");
         if text.contains(',') && comma.parse::<f64>().is_ok() {
             format!("use a decimal point, not a comma: {comma}")
         } else {
             e.to_string()
         }
-    })
+    })?;
+    let literal_inf = text
+        .trim()
+        .trim_start_matches(['+', '-'])
+        .to_ascii_lowercase();
+    if v.is_infinite() && !matches!(literal_inf.as_str(), "inf" | "infinity") {
+        return Err(format!(
+            "{} is out of range (a double holds magnitudes up to about 1.8e308)",
+            text.trim()
+        ));
+    }
+    Ok(v)
 }
 
 #[derive(Serialize)]

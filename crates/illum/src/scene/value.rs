@@ -264,7 +264,9 @@ impl<'a, 'i> Table<'a, 'i> {
         self.table
             .iter()
             .map(|(k, _)| (k.get_ref().as_ref(), k.span().start))
-            .find(|(name, _)| !known.contains(name))
+            .filter(|(name, _)| !known.contains(name))
+            // The first in the file (the table iterates its keys sorted by name).
+            .min_by_key(|&(_, off)| off)
             .map(|(name, off)| (name, self.src.line(off)))
     }
 
@@ -285,26 +287,33 @@ impl<'a, 'i> Table<'a, 'i> {
     /// the nearest of `allowed`.
     pub fn check_unknown(&self, allowed: &[&str], what: &str) -> Result<(), SceneError> {
         let used = self.used.borrow();
-        for (k, _) in self.table.iter() {
-            let name = k.get_ref().as_ref();
-            if !used.contains(name) {
-                return Err(self.err_at(
-                    self.src.line(k.span().start),
-                    name,
-                    unknown_key_message(name, what, allowed, ""),
-                ));
-            }
+        // The first in the file (the table iterates its keys sorted by name).
+        let first = self
+            .table
+            .iter()
+            .map(|(k, _)| (k.get_ref().as_ref(), k.span().start))
+            .filter(|(name, _)| !used.contains(*name))
+            .min_by_key(|&(_, off)| off);
+        match first {
+            None => Ok(()),
+            Some((name, off)) => Err(self.err_at(
+                self.src.line(off),
+                name,
+                unknown_key_message(name, what, allowed, ""),
+            )),
         }
-        Ok(())
     }
 
     /// The table's `name`, refused when empty or blank (a grid named `""` wrote
     /// `grid____.csv`): leave the key out for the default name.
     pub fn name_opt(&self) -> Result<Option<String>, SceneError> {
         let name = self.str_opt("name")?;
-        if name.as_deref().is_some_and(|n| n.trim().is_empty()) {
+        if let Some(n) = name.as_deref().filter(|n| n.trim().is_empty()) {
             let line = self.line_of_key("name");
-            let m = "must not be empty: give a name, or leave the key out for the default one";
+            let what = if n.is_empty() { "empty" } else { "blank" };
+            let m = format!(
+                "must not be {what}: give a name, or leave the key out for the default one"
+            );
             return Err(self.err_at(line, "name", m));
         }
         Ok(name)

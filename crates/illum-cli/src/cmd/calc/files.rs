@@ -209,6 +209,7 @@ fn tasks_on(scene: &Scene, g: &CalcGrid) -> Vec<PlanTask> {
                 area: rect(t.corner, t.edge1, t.edge2, 0.0),
                 surrounding: band(SURROUNDING_WIDTH_M),
                 background: band(SURROUNDING_WIDTH_M + BACKGROUND_WIDTH_M),
+                anti_panic: false,
             }
         });
     let panic = c
@@ -218,6 +219,7 @@ fn tasks_on(scene: &Scene, g: &CalcGrid) -> Vec<PlanTask> {
         .map(|a| PlanTask {
             label: a.name.clone(),
             area: rect(a.corner, a.edge1, a.edge2, 0.0),
+            anti_panic: true,
             ..PlanTask::default()
         });
     tasks.chain(panic).collect()

@@ -20,9 +20,10 @@
 //!   however it ends; the empty lock file stays. [`write_set`] writes the set whole or not at
 //!   all: every temporary first, the renames only once all are written, so a full disk
 //!   leaves the previous set as it was. The set's files are recorded in `DIR/.illum.set`
-//!   (length and modification time of each); a file of the set's names that the record does
-//!   not hold as it is now — the user's own, or an illum file changed since — is replaced
-//!   only with `force` ([`check_set_files`]).
+//!   (length and modification time of each), staged and renamed with the set; a file of
+//!   the set's names that the record does not hold as it is now — the user's own, an illum
+//!   file changed since, any file of a directory with no record — is replaced only with
+//!   `force` ([`check_set_files`]).
 
 use crate::error::{CliError, CliResult};
 use serde::Serialize;
@@ -735,35 +736,60 @@ fn recorded(dir: &Path) -> std::collections::HashMap<String, (u64, u128)> {
     text.lines().filter_map(entry).collect()
 }
 
-/// Refuses, before computing, what writing the set `names` into `dir` would refuse
-/// ([`check_output_file`]) and, without `force`, an existing file among them that no earlier
-/// run's set wrote as it is now (not in [`SET_RECORD`] with its length and modification
-/// time): a file of the user's that shares an output's name (a usage error, exit 2).
+/// Refuses, before computing, what writing the set `names` and its [`SET_RECORD`] into `dir`
+/// would refuse ([`check_output_file`]: a directory or FIFO at either) and, without `force`,
+/// an existing file among them that no earlier run's set wrote as it is now (not in
+/// [`SET_RECORD`] with its length and modification time): a file of the user's that shares
+/// an output's name, or any file of a directory with no record (an earlier illum version
+/// wrote none), a usage error (exit 2).
 pub fn check_set_files(dir: &Path, names: &[String], force: bool, inputs: &[&Path]) -> CliResult {
+    let record_path = dir.join(SET_RECORD);
+    check_output_file(&record_path, true, inputs)?;
+    let has_record = fs::symlink_metadata(&record_path).is_ok();
     let record = recorded(dir);
     for name in names {
         let path = dir.join(name);
         check_output_file(&path, true, inputs)?;
         let ours = record.get(name).is_some_and(|s| stamp(&path) == Some(*s));
         if !force && !ours && fs::symlink_metadata(&path).is_ok() {
-            return Err(CliError::usage(format!(
-                "{} exists and was not written by an earlier illum run into {} (or was changed since): pass --force to replace it, or give --out another directory",
-                path.display(),
-                dir.display()
-            )));
+            return Err(unrecorded(dir, &path, has_record));
         }
     }
     Ok(())
 }
 
-/// Records the files `names` in `dir` as they are now in [`SET_RECORD`], with the earlier
-/// entries whose files are unchanged.
-fn record_set(dir: &Path, names: &[String]) -> CliResult {
+/// The refusal of an existing file `path` of the set that `dir`'s [`SET_RECORD`] does not
+/// hold as it is now; `has_record`: whether there is a record at all.
+fn unrecorded(dir: &Path, path: &Path, has_record: bool) -> CliError {
+    let record = dir.join(SET_RECORD);
+    let why = if has_record {
+        format!(
+            "{} exists and {} does not record it as an illum run wrote it (a file of your own, or one changed since illum wrote it)",
+            path.display(),
+            record.display()
+        )
+    } else {
+        format!(
+            "{} has no record that illum wrote {} ({} is missing: it lists the files illum writes into an --out directory, and an earlier illum version wrote none)",
+            dir.display(),
+            path.display(),
+            record.display()
+        )
+    };
+    CliError::usage(format!(
+        "{why}: pass --force to replace it, or give --out another directory"
+    ))
+}
+
+/// The new [`SET_RECORD`] of `dir` for the set `staged` (its temporaries, each with its
+/// target): each file as its temporary is now (a rename keeps the length and modification
+/// time), with the earlier entries of other files that are unchanged.
+fn set_record(dir: &Path, staged: &[(Temporary, PathBuf)]) -> String {
     let mut record = recorded(dir);
     record.retain(|n, s| stamp(&dir.join(n)) == Some(*s));
-    for n in names {
-        if let Some(s) = stamp(&dir.join(n)) {
-            record.insert(n.clone(), s);
+    for (tmp, path) in staged {
+        if let Some(s) = stamp(&tmp.path) {
+            record.insert(file_name(path), s);
         }
     }
     let mut lines: Vec<String> = record
@@ -771,7 +797,7 @@ fn record_set(dir: &Path, names: &[String]) -> CliResult {
         .map(|(n, (len, time))| format!("{len} {time} {n}\n"))
         .collect();
     lines.sort();
-    write_file(&dir.join(SET_RECORD), lines.concat().as_bytes(), true, &[])
+    lines.concat()
 }
 
 fn write_set_with(
@@ -793,16 +819,28 @@ fn write_set_with(
     for s in streamed {
         staged.push(s.finish(inputs)?);
     }
-    let names: Vec<String> = staged.iter().map(|(_, path)| file_name(path)).collect();
+    // The record is staged with the set and renamed first: a rename that fails later leaves
+    // the files not yet replaced unrecorded as they are (refused without --force), never a
+    // replaced file unrecorded.
+    let record = dir.join(SET_RECORD);
+    let bytes = set_record(dir, &staged);
+    staged.insert(
+        0,
+        (
+            stage(&record, bytes.as_bytes(), true, inputs, write)?,
+            record,
+        ),
+    );
     for (k, (tmp, path)) in staged.into_iter().enumerate() {
         commit(tmp, &path).map_err(|e| {
             CliError::input(format!(
-                "{e} ({k} of the {total} files of the set in {} were already replaced)",
+                "{e} ({} of the {total} files of the set in {} were already replaced)",
+                k.saturating_sub(1),
                 dir.display()
             ))
         })?;
     }
-    record_set(dir, &names)
+    Ok(())
 }
 
 /// A file written piece by piece, whole or not at all (the annual command's hourly
@@ -957,6 +995,19 @@ mod tests {
         assert!(temporaries().iter().all(|t| !t.starts_with(&d)));
         write_set(&d, &set("new"), &[]).unwrap();
         assert_eq!(fs::read(d.join("c.png")).unwrap(), b"new c.png");
+    }
+
+    /// The record is part of the set: a directory at `.illum.set` fails the set before any
+    /// rename (before, every file was replaced, then the record failed).
+    #[test]
+    fn a_record_that_cannot_be_written_leaves_the_set_unwritten() {
+        let d = tmpdir("record");
+        fs::create_dir(d.join(SET_RECORD)).unwrap();
+        let files = vec![("a.csv".to_string(), b"a".to_vec())];
+        let e = write_set(&d, &files, &[]).unwrap_err();
+        assert!(e.to_string().contains("it is a directory"), "{e}");
+        assert!(!d.join("a.csv").exists());
+        assert!(temporaries().iter().all(|t| !t.starts_with(&d)));
     }
 
     #[test]

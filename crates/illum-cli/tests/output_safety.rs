@@ -361,7 +361,11 @@ fn a_users_file_in_an_out_directory_needs_force() {
     let o = run(&[]);
     assert_eq!(o.status.code(), Some(2), "{}", stderr(&o));
     assert!(
-        stderr(&o).contains("wp.csv exists and was not written by an earlier illum run"),
+        stderr(&o).contains(&format!(
+            "{} has no record that illum wrote {}",
+            out.display(),
+            out.join("wp.csv").display()
+        )),
         "{}",
         stderr(&o)
     );
@@ -377,7 +381,86 @@ fn a_users_file_in_an_out_directory_needs_force() {
     let again = run(&[]);
     assert!(again.status.success(), "{}", stderr(&again));
     std::fs::write(out.join("wp.csv"), "edited\n").unwrap();
-    assert_eq!(run(&[]).status.code(), Some(2));
+    let edited = run(&[]);
+    assert_eq!(edited.status.code(), Some(2));
+    assert!(
+        stderr(&edited).contains("wp.csv exists and ")
+            && stderr(&edited).contains("does not record it"),
+        "{}",
+        stderr(&edited)
+    );
+}
+
+/// A small scene with a point light and 2 × 2-point grids of the given names, written in
+/// `d`: its path.
+fn scene_with_grids(d: &Path, names: &[&str]) -> String {
+    let grid = |name: &str| {
+        format!("[[grid]]\nname = \"{name}\"\ncorner = [-1, -1, 0]\nedge1 = [2, 0, 0]\nedge2 = [0, 2, 0]\npoints = [2, 2]\n")
+    };
+    let grids: String = names.iter().map(|n| grid(n)).collect();
+    let text =
+        format!("[[light]]\ntype = \"point\"\nposition = [0, 0, 2]\nintensity_cd = 100\n{grids}");
+    let scene = d.join("s.toml");
+    std::fs::write(&scene, text).unwrap();
+    scene.to_str().unwrap().to_string()
+}
+
+/// A directory an earlier illum version wrote has no `.illum.set`: its files are still
+/// refused without `--force` (exit 2, before computing), but the message says that the
+/// directory has no record, not that illum did not write them (which it did).
+#[test]
+fn a_directory_without_a_record_says_so() {
+    let d = tmpdir("no-record");
+    let scene = scene_with_grids(&d, &["wp"]);
+    let out = d.join("out");
+    std::fs::create_dir_all(&out).unwrap();
+    std::fs::write(out.join("results.json"), "{}\n").unwrap();
+    let o = illum(&["calc", &scene, "--quiet", "--out", out.to_str().unwrap()]);
+    assert_eq!(o.status.code(), Some(2), "{}", stderr(&o));
+    let e = stderr(&o);
+    let said = format!(
+        "{} has no record that illum wrote {} ({}",
+        out.display(),
+        out.join("results.json").display(),
+        out.join(".illum.set").display()
+    );
+    assert!(e.contains(&said), "{e}");
+    assert!(e.contains("pass --force to replace it"), "{e}");
+    assert!(!e.contains("not written by"), "{e}");
+    assert_eq!(
+        std::fs::read_to_string(out.join("results.json")).unwrap(),
+        "{}\n"
+    );
+}
+
+/// A directory at `DIR/.illum.set` is refused before computing (exit 1), and
+/// nothing of the set is written; before, every file was written, then the record failed
+/// (exit 1) and the next run was refused (exit 2) for files it had written itself.
+#[test]
+fn a_directory_at_the_record_is_refused_before_computing() {
+    let d = tmpdir("record-dir");
+    let scene = scene_with_grids(&d, &["wp"]);
+    let out = d.join("out");
+    std::fs::create_dir_all(out.join(".illum.set")).unwrap();
+    let o = illum(&["calc", &scene, "--quiet", "--out", out.to_str().unwrap()]);
+    assert_eq!(o.status.code(), Some(1), "{}", stderr(&o));
+    assert!(
+        stderr(&o).contains(&format!(
+            "cannot write {}: it is a directory",
+            out.join(".illum.set").display()
+        )),
+        "{}",
+        stderr(&o)
+    );
+    let left: Vec<String> = std::fs::read_dir(&out)
+        .unwrap()
+        .flatten()
+        .map(|e| e.file_name().to_string_lossy().into_owned())
+        .collect();
+    assert!(
+        left.iter().all(|n| n == ".illum.lock" || n == ".illum.set"),
+        "{left:?}"
+    );
 }
 
 /// A grid named literally as another's fallback keeps its name: `会议室` and `grid` give
@@ -428,4 +511,29 @@ fn a_fallback_file_name_does_not_take_a_grids_own_name() {
         stderr(&o)
     );
     assert!(!stderr(&o).contains("grid 'grid' →"), "{}", stderr(&o));
+}
+
+/// Every grid's own name is reserved before a fallback is handed out, also a name that is a
+/// safe file name only as it is: grids '会议室', 'grid', 'grid_', 'Results' and
+/// 'results.json' give `grid__`, `grid`, `grid_`, `Results` and `results_json` (the CJK grid
+/// took `grid_` and left 'grid_' with `grid__`).
+#[test]
+fn a_fallback_does_not_take_a_name_that_is_safe_as_it_is() {
+    let d = tmpdir("fallback-literal");
+    let names = ["会议室", "grid", "grid_", "Results", "results.json"];
+    let scene = scene_with_grids(&d, &names);
+    let out = d.join("out");
+    let o = illum(&["calc", &scene, "--quiet", "--out", out.to_str().unwrap()]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let files = ["grid__", "grid", "grid_", "Results", "results_json"];
+    for (name, file) in names.iter().zip(files) {
+        let csv = std::fs::read_to_string(out.join(format!("{file}.csv"))).unwrap();
+        assert!(csv.starts_with(&format!("# {name} (")), "{file}.csv: {csv}");
+    }
+    let e = stderr(&o);
+    assert!(e.contains("grid '会议室' → grid__.csv"), "{e}");
+    assert!(
+        !e.contains("grid 'grid_' →") && !e.contains("grid 'grid' →"),
+        "{e}"
+    );
 }

@@ -241,33 +241,55 @@ pub(crate) fn file_name(name: &str) -> String {
 }
 
 /// Unique base file names (compared without case, none of `used`) for `names`, (kind,
-/// name) pairs: each its own name made safe ([`file_name`]) where no earlier one took it,
-/// then the others — a name with no ASCII letter or digit as its kind (`grid`, `point`), a
-/// name another has too — with `_` added until unique. A name a grid has literally is never
-/// taken by another's fallback (a CJK-named grid was `grid`, a grid named "grid" `grid_`).
+/// name) pairs, handed out in three rounds: each its own name made safe ([`file_name`])
+/// where no earlier one took it; then, for those left, the name as it is where it is a safe
+/// file name already ([`literal`]: a grid named `grid_` beside one named `grid`); only then
+/// the fallbacks — a name with no ASCII letter or digit as its kind (`grid`, `point`), a
+/// name another has too — with `_` added until unique. So no grid's own name is taken by
+/// another's fallback (a CJK-named grid was `grid`, a grid named "grid" `grid_`; beside a
+/// grid named "grid_", the CJK one took `grid_`).
 pub(crate) fn unique_bases(names: &[(&str, &str)], mut used: HashSet<String>) -> Vec<String> {
-    let own: Vec<String> = names.iter().map(|(_, n)| file_name(n)).collect();
-    let mut bases: Vec<Option<String>> = own
-        .iter()
-        .map(|b| (!b.is_empty() && used.insert(b.to_lowercase())).then(|| b.clone()))
-        .collect();
-    for (k, base) in bases.iter_mut().enumerate() {
-        if base.is_none() {
-            let mut b = own[k].clone();
-            if b.is_empty() {
-                b = names[k].0.to_string();
+    let mut bases: Vec<Option<String>> = vec![None; names.len()];
+    for wish in [file_name, literal] {
+        for (base, (_, n)) in bases.iter_mut().zip(names) {
+            let b = wish(n);
+            if base.is_none() && !b.is_empty() && used.insert(b.to_lowercase()) {
+                *base = Some(b);
             }
-            while !used.insert(b.to_lowercase()) {
-                b.push('_');
-            }
-            *base = Some(b);
         }
     }
-    bases.into_iter().flatten().collect()
+    let mut fallback = |(kind, n): &(&str, &str)| {
+        let mut b = file_name(n);
+        if b.is_empty() {
+            b = kind.to_string();
+        }
+        while !used.insert(b.to_lowercase()) {
+            b.push('_');
+        }
+        b
+    };
+    names
+        .iter()
+        .zip(bases)
+        .map(|(n, base)| base.unwrap_or_else(|| fallback(n)))
+        .collect()
+}
+
+/// `name` itself where it is a safe file name as it is (only ASCII letters, digits, `-` and
+/// `_`, with a letter or digit: `grid_`, which [`file_name`] trims to `grid`); else empty.
+fn literal(name: &str) -> String {
+    let safe = name
+        .chars()
+        .all(|c| c.is_ascii_alphanumeric() || c == '-' || c == '_');
+    if safe && name.chars().any(|c| c.is_ascii_alphanumeric()) {
+        name.to_string()
+    } else {
+        String::new()
+    }
 }
 
 /// The warning for the grids (or points) whose files are not named after their own name
-/// made safe ([`file_name`]): the fallback `grid` of a name with no ASCII letter or digit
+/// made safe ([`file_name`]) or as it is ([`literal`]): the fallback `grid` of a name with no ASCII letter or digit
 /// (CJK names), or a `_` added to keep two names apart. `names` are (what, name) —
 /// ("grid", "会议室") — with their `bases` (the base file names, in the same order) and
 /// `first` the first file a base gives ("grid.csv"); `None` when none is renamed.
@@ -280,7 +302,7 @@ pub(crate) fn renamed_warning(
     let renamed: Vec<String> = names
         .iter()
         .zip(bases)
-        .filter(|((_, n), b)| !safe(n) || file_name(n) != **b)
+        .filter(|((_, n), b)| !safe(n) || (file_name(n) != **b && literal(n) != **b))
         .map(|((what, n), b)| format!("{what} '{}' → {}", illum::io::printable(n), first(b)))
         .collect();
     (!renamed.is_empty()).then(|| {
@@ -681,6 +703,20 @@ mod tests {
             && a.iter()
                 .zip(b)
                 .all(|(p, q)| (p.0 - q.0).abs() < 1e-12 && (p.1 - q.1).abs() < 1e-12)
+    }
+
+    /// Own names first, also one safe only as it is ("point_", which [`file_name`] trims to
+    /// "point"), then fallbacks: as annual names its points (before, the CJK point took
+    /// `point_` and left "point_" with `point__`).
+    #[test]
+    fn every_own_name_is_reserved_before_a_fallback() {
+        let names = [("grid", "Point"), ("point", "会议室"), ("point", "point_")];
+        let used = HashSet::from(["hours".to_string()]);
+        assert_eq!(unique_bases(&names, used), ["Point", "point__", "point_"]);
+        let bases = ["Point", "point__", "point_"].map(String::from);
+        let w = renamed_warning(&names, &bases, &|b| format!("{b}.csv")).unwrap();
+        assert!(w.contains("point '会议室' → point__.csv"), "{w}");
+        assert!(!w.contains("'point_' →"), "{w}");
     }
 
     /// The daylight example's work plane (x 0.25–5.75, y 0.25–3.75 m) gets the room's floor

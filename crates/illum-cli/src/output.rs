@@ -770,7 +770,7 @@ fn unrecorded(dir: &Path, path: &Path, has_record: bool) -> CliError {
         )
     } else {
         format!(
-            "{} has no record that illum wrote {} ({} is missing: it lists the files illum writes into an --out directory, and an earlier illum version wrote none)",
+            "{} has no record that illum wrote {} ({} is missing: it lists the files illum writes into an --out directory; the file may be one of your own, or the directory an earlier illum version's, which wrote none)",
             dir.display(),
             path.display(),
             record.display()

@@ -443,11 +443,11 @@ fn an_empty_name_is_refused_at_its_line() {
     }
 }
 
-/// Of two misspelt keys the one first in the file is reported, in a light and in another
+/// Of two misspelt keys in one table the one first in the file is reported, in a light and in another
 /// table (the toml table iterates its keys by name, and `zoom` at line 2 lost to `intensty`
 /// at line 5).
 #[test]
-fn the_first_unknown_key_in_the_file_is_reported() {
+fn the_first_unknown_key_of_a_table_is_reported() {
     let text = "[[light]]\nzoom = 1\ntype = \"point\"\nposition = [0, 0, 2]\nintensty = 100\nintensity_cd = 100\n\n[[point]]\nzeta = 1\nposition = [0, 0, 0]\naaa = 2\n";
     let s = scene_file("first_unknown", "keys.toml", text);
     let e = stderr(&illum(&["calc", &s]));

@@ -68,15 +68,22 @@ pub fn label(v: f64, step: f64) -> String {
     }
 }
 
-/// The decimals a multiple of `step` needs: 1 for a step of 2.5 (ticks 7.5, 12.5), 2 for 0.25,
-/// 0 for 2 or 50.
+/// The decimals a label on a grid of `step` shows: 0 for a step of 1 or more, else one more
+/// than the step's leading decimal place (0.05 → 3, trimmed to 2 for 0.25); one more where a
+/// nice step needs it (2.5: ticks 7.5, 12.5; 0.25). A step that is not round (a legend's
+/// band width, 46.875 / 8) keeps the first rule, so labels never grow long decimals.
 fn step_decimals(step: f64) -> usize {
-    (0..15)
-        .find(|&d| {
-            let scaled = step.abs() * 10f64.powi(d as i32);
-            (scaled - scaled.round()).abs() <= 1e-9 * scaled
-        })
-        .unwrap_or(15)
+    let step = step.abs();
+    let coarse = if step >= 1.0 {
+        0
+    } else {
+        (-step.log10()).ceil().max(0.0) as usize + 1
+    };
+    let exact = (0..=coarse + 1).find(|&d| {
+        let scaled = step * 10f64.powi(d as i32);
+        (scaled - scaled.round()).abs() <= 1e-9 * scaled
+    });
+    exact.map_or(coarse, |d| d.max(coarse))
 }
 
 #[cfg(test)]
@@ -111,5 +118,10 @@ mod tests {
         assert_eq!(label(0.75, 0.25), "0.75");
         assert_eq!(label(250.0, 25.0), "250");
         assert_eq!(label(0.3, 0.1), "0.3");
+        // A step that is not round (a luminance legend's band width) keeps whole numbers
+        // from 1 up, as before (it printed 46.88, 270.8333333).
+        assert_eq!(label(46.875, 46.875 / 8.0), "47");
+        assert_eq!(label(270.833_333_3, 333.333_333_3 / 8.0), "271");
+        assert_eq!(label(0.892_856_3, 14.2857 / 16.0), "0.89");
     }
 }

@@ -27,7 +27,8 @@ pub struct AnnualArgs {
     pub weather: PathBuf,
     /// Write results.json, per grid and point a CSV, per grid DA/UDI/ASE maps (PNG + SVG),
     /// and the hourly matrices (float32 .npy) into DIR (created if missing; files an earlier
-    /// run wrote there are replaced, any other file of the same name only with --force).
+    /// run recorded in DIR/.illum.set are replaced, any other file of the same name only with
+    /// --force).
     #[arg(long, value_name = "DIR", value_parser = output::any_path())]
     pub out: Option<PathBuf>,
     /// Write results.json's document to FILE, or to stdout with `-`.

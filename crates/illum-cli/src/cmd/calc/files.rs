@@ -252,7 +252,9 @@ pub(crate) fn file_name(name: &str) -> String {
 /// grid named "grid_", the CJK one took `grid_`).
 pub(crate) fn unique_bases(names: &[(&str, &str)], mut used: HashSet<String>) -> Vec<String> {
     let mut bases: Vec<Option<String>> = vec![None; names.len()];
-    for wish in [file_name, literal] {
+    // A name that is a safe file name as written first (`grid_`), so that another grid's
+    // trimmed NAME (`grid_` → `grid` is `grid`'s own) cannot take it whatever the order.
+    for wish in [literal, file_name] {
         for (base, (_, n)) in bases.iter_mut().zip(names) {
             let b = wish(n);
             if base.is_none() && !b.is_empty() && used.insert(b.to_lowercase()) {
@@ -719,6 +721,15 @@ mod tests {
         let w = renamed_warning(&names, &bases, &|b| format!("{b}.csv")).unwrap();
         assert!(w.contains("point '会议室' → point__.csv"), "{w}");
         assert!(!w.contains("'point_' →"), "{w}");
+        // In the other order too: `grid_` listed before `grid` (whose NAME it trims to) keeps
+        // its own name (it took `grid` and pushed `grid` to `grid_`).
+        let names = [("grid", "grid_"), ("grid", "grid"), ("grid", "会议室")];
+        assert_eq!(
+            unique_bases(&names, HashSet::new()),
+            ["grid_", "grid", "grid__"]
+        );
+        let names = [("grid", "_a_"), ("grid", "a")];
+        assert_eq!(unique_bases(&names, HashSet::new()), ["_a_", "a"]);
     }
 
     /// The daylight example's work plane (x 0.25–5.75, y 0.25–3.75 m) gets the room's floor

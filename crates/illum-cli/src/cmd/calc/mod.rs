@@ -26,8 +26,8 @@ pub struct CalcArgs {
     #[arg(long, value_name = "FILE|-")]
     pub json: Option<String>,
     /// Write results.json, a CSV, an isolux plot (SVG) and a false-colour picture (PNG) per
-    /// grid into DIR (created if missing; files an earlier run wrote there are replaced, any
-    /// other file of the same name only with --force).
+    /// grid into DIR (created if missing; files an earlier run recorded in DIR/.illum.set are
+    /// replaced, any other file of the same name only with --force).
     #[arg(long, value_name = "DIR", value_parser = output::any_path())]
     pub out: Option<PathBuf>,
     /// Colour scale of the surfaces picture in --out: linear (0 to the largest value), log

@@ -26,8 +26,17 @@ efficacies' input the references have (gendaymtx and gendaylit take a fixed 11 �
 Perez 1990 efficacies take each record's, -0.6 °C on average at Golden): the engines compared
 on the same light. `--extra LINES`: added to illum's [annual] table (e.g.
 'indirect_sky_rings = 15').
+
+`--sensors 3,88-95` / `--rows 5.25,5.75` (as annual_reference.py's): only those sensors
+compared, from the full references cut to them or, for a setting without one (e.g. `deep128k`,
+made for a subset), from its subset files (DIR/SETTING-INPUTS-N-exact-subHASH.npz, merged;
+every chosen sensor must be in one). With a subset, `--refined LINES` (a second illum run
+with these lines added: `[annual]` keys, and `[calc]` keys after a line `[calc]`, e.g.
+'patch_direct_points = 3\n[calc]\nmax_patch_area = 0.03125') and a per-sensor table: illum
+(default, refined) and each reference setting alone, lx, and illum − reference %.
 """
 import argparse
+import glob
 import os
 import re
 import subprocess
@@ -67,22 +76,73 @@ def with_dew_point(weather, dew_point, tmp):
     return p
 
 
-def illum_means(exe, scene, weather, efficacy, tmp, area=None, extra=""):
+def with_calc_lines(text, lines):
+    """The scene's text with each `key = value` of `lines` set in its [calc] table."""
+    for line in filter(None, (l.strip() for l in lines)):
+        key, _, value = line.partition("=")
+        text = re.sub(rf"(?m)^{re.escape(key.strip())}\s*=.*$\n?", "", text)
+        if re.search(r"(?m)^\[calc\]$", text):
+            text = re.sub(r"(?m)^\[calc\]$", f"[calc]\n{key.strip()} = {value.strip()}", text, count=1)
+        else:
+            text += f"\n[calc]\n{key.strip()} = {value.strip()}\n"
+    return text
+
+
+def illum_means(exe, scene, weather, efficacy, tmp, area=None, extra="", tag=""):
     """Mean lx over the occupied hours (records 8..17 h of each day) per sensor; `area`:
     the interreflection's largest patch, m² (`None`: the scene's); `extra`: lines added to
-    the [annual] table."""
+    the [annual] table, and after a line `[calc]` set in the [calc] table; `tag`: the run's
+    name in `tmp`."""
     text = with_patch_area(open(scene).read(), area)
-    if extra:
-        text = re.sub(r"(?m)^\[annual\]$", "[annual]\n" + extra.replace("\\n", "\n"), text, count=1)
+    annual, _, calc = extra.replace("\\n", "\n").partition("[calc]")
+    text = with_calc_lines(text, calc.splitlines())
+    if annual.strip():
+        text = re.sub(r"(?m)^\[annual\]$", "[annual]\n" + annual.strip(), text, count=1)
     text = "\n".join(l for l in text.splitlines() if not l.strip().startswith("shade_"))
     text = re.sub(r"(?m)^\[annual\]$", f'[annual]\nefficacy = "{efficacy}"', text, count=1)
-    p = os.path.join(tmp, f"scene-{efficacy}.toml")
+    p = os.path.join(tmp, f"scene-{efficacy}{tag}.toml")
     open(p, "w").write(text + "\n")
-    d = os.path.join(tmp, f"out-{efficacy}")
+    d = os.path.join(tmp, f"out-{efficacy}{tag}")
     subprocess.run([exe, "annual", p, "--weather", weather, "--out", d, "--force", "--quiet"], check=True, capture_output=True)
     h = np.load(os.path.join(d, "hourly.npy")).astype(float)
     hod = np.arange(h.shape[1]) % 24
     return h[:, (hod >= 8) & (hod < 18)].mean(axis=1)
+
+
+def load_reference(cache, setting, inputs, n, suffix, sub):
+    """The exact-sun reference of `setting` (dict of sensors × hours arrays) for every sensor
+    (`sub` None) or the sensors `sub`, in their order: cut from the full file, else merged
+    from the setting's subset files; None when neither has them all."""
+    full = os.path.join(cache, f"{setting}-{inputs}-{n}-exact{suffix}.npz")
+    if os.path.exists(full):
+        z = np.load(full)
+        idx = slice(None) if sub is None else sub
+        return {"total": z["total"][idx], "sun": z["sun"][idx], "hours": z["hours"]}
+    if sub is None or suffix:
+        return None
+    rows = {}
+    for f in sorted(glob.glob(os.path.join(cache, f"{setting}-{inputs}-{n}-exact-sub*.npz"))):
+        z = np.load(f)
+        for j, k in enumerate(z["indices"]):
+            rows.setdefault(int(k), (z["total"][j], z["sun"][j], z["hours"]))
+    if not all(k in rows for k in sub):
+        return None
+    return {"total": np.array([rows[k][0] for k in sub]), "sun": np.array([rows[k][1] for k in sub]), "hours": rows[sub[0]][2]}
+
+
+def per_sensor_table(pos, sub, il, refs, settings):
+    """illum (each variant) and each reference setting alone per sensor, lx, and illum −
+    reference % (the mean of the settings; per setting for the default)."""
+    alone = [(s, ref_means(refs[f"radiometric ({s} alone)"] if len(settings) > 1 else refs["radiometric"])) for s in settings]
+    mean = ref_means(refs["radiometric"])
+    heads = [f"illum {v} lx" for v in il] + [f"{s} lx" for s, _ in alone] + [f"illum {v} − mean %" for v in il] + [f"illum default − {s} %" for s, _ in alone]
+    print("\nPer sensor (radiometric references; occupied-hours mean):\n")
+    print("| sensor | x, y (m) | " + " | ".join(heads) + " |\n|---|---|" + "---|" * len(heads))
+    for j, k in enumerate(sub):
+        cells = [f"{il[v][j]:.1f}" for v in il] + [f"{m[j]:.1f}" for _, m in alone]
+        cells += [f"{100 * (il[v][j] / mean[j] - 1):+.2f}" for v in il]
+        cells += [f"{100 * (il['default'][j] / m[j] - 1):+.2f}" for _, m in alone]
+        print(f"| {k} | {pos[k, 0]:.2f}, {pos[k, 1]:.2f} | " + " | ".join(cells) + " |")
 
 
 def ref_means(z):
@@ -135,12 +195,22 @@ def main():
     ap.add_argument("--max-patch-area", type=float, default=None, help="illum's [calc] max_patch_area, m² (default: the scene's)")
     ap.add_argument("--dew-point", type=float, default=None, help="illum's weather with every dew point set to this, °C (11: the references' efficacy input)")
     ap.add_argument("--extra", default="", help="lines added to illum's [annual] table ('\\n' between lines)")
+    ap.add_argument("--sensors", default="", help="only these sensors: 0-based indices and ranges ('88-95,3')")
+    ap.add_argument("--rows", default="", help="only the grid sensors at these y (m, '5.25,5.75')")
+    ap.add_argument("--refined", default="", help="with a subset: a second illum run with these lines added to --extra's")
     a = ap.parse_args()
     tmp = tempfile.mkdtemp(prefix="illum-annual-acc-")
     weather = with_dew_point(a.weather or ar.default_weather(), a.dew_point, tmp)
     pos, _ = aref.grid_sensors(a.scene)
     g = len(pos) - len(tomllib.load(open(a.scene, "rb")).get("point", []))  # grid sensors
-    il = {e: illum_means(a.illum, a.scene, weather, e, tmp, a.max_patch_area, a.extra)[:g] for e in a.efficacies.split(",")}
+    sub = aref.parse_subset(a.sensors, a.rows, pos)
+    if a.refined and sub is None:
+        raise SystemExit("--refined: only with --sensors or --rows")
+    sel = list(range(g)) if sub is None else sub
+    il = {e: illum_means(a.illum, a.scene, weather, e, tmp, a.max_patch_area, a.extra)[sel] for e in a.efficacies.split(",")}
+    if a.refined:
+        e0 = a.efficacies.split(",")[0]
+        il[f"{e0}, refined"] = illum_means(a.illum, a.scene, weather, e0, tmp, a.max_patch_area, a.extra + "\n" + a.refined, "-refined")[sel]
     refs = {}
     settings = a.setting.split(",")
     kinds = [("radiometric", "radiometric", ""), ("photometric", "photometric", "")]
@@ -148,9 +218,8 @@ def main():
         kinds.append(("radiometric, gendaylit sky", "radiometric", "-gendaylit"))
         kinds.append(("radiometric, gendaylit sky without the horizon blend", "radiometric", "-gendaylit-noblend"))
     for name, inputs, suffix in kinds:
-        fs = [os.path.join(a.cache, f"{s}-{inputs}-{len(pos)}-exact{suffix}.npz") for s in settings]
-        if all(os.path.exists(f) for f in fs):
-            zs = [np.load(f) for f in fs]
+        zs = [load_reference(a.cache, s, inputs, len(pos), suffix, sel) for s in settings]
+        if all(z is not None for z in zs):
             refs[name] = {"total": sum(z["total"] for z in zs) / len(zs), "sun": zs[0]["sun"], "hours": zs[0]["hours"]}
             if len(zs) > 1:
                 for s, z in zip(settings, zs):
@@ -166,20 +235,24 @@ def main():
         refs["radiometric, undated sun"] = {"total": z["total"] - z["sun"] + undated, "hours": z["hours"]}
     inputs = "" if a.dew_point is None else f"; illum's dew point {a.dew_point:g} °C in every record"
     inputs += f"; illum [annual] {a.extra!r}" if a.extra else ""
-    print(f"{g} grid sensors; reference {a.setting} (MF:4 2-phase, exact point sun){inputs}. illum − reference, % of the reference: mean / rms / max\n")
+    what = f"{g} grid sensors" if sub is None else f"sensors {a.sensors or ''} {'rows ' + a.rows if a.rows else ''} ({len(sel)})"
+    inputs += f"; refined: {a.refined!r}" if a.refined else ""
+    print(f"{what}; reference {a.setting} (MF:4 2-phase, exact point sun){inputs}. illum − reference, % of the reference: mean / rms / max\n")
     print("| illum efficacy | reference inputs | mean / rms / max % | sensors beyond 2 % |\n|---|---|---|---|")
-    means = {k: ref_means(z)[:g] for k, z in refs.items()}
+    means = {k: ref_means(z) for k, z in refs.items()}
     for e, m in il.items():
         for k, r in means.items():
             print(f"| {e} | {k} | {stats(m, r)} |")
     if len(settings) > 1:
         noise_report(refs, settings, g)
-    if a.map:
+    if a.refined and "radiometric" in refs:
+        per_sensor_table(pos, sel, {"default": il[e0], "refined": il[f"{e0}, refined"]}, refs, settings)
+    if a.map and sub is None:
         for e, m in il.items():
             for k, r in means.items():
                 if "alone" not in k:
                     print_map(pos[:g], 100.0 * (m - r) / r, f"{e} vs {k}")
-    ys = np.round(pos[:g, 1], 6)
+    ys = np.round(pos[sel, 1], 6)
     print("\nPer row (mean over the row's sensors), illum − reference %:\n")
     cols = [(e, k) for e in il for k in means]
     print("| y (m) | " + " | ".join(f"{e} vs {k}" for e, k in cols) + " |\n|---|" + "---|" * len(cols))

@@ -28,6 +28,13 @@ as DIR/dc-SETTING-N-KEY.mtx, independent of the weather. INPUTS:
 - `photometric`: a `.wea` of the EPW's own direct normal and diffuse horizontal illuminance
   fields (`weather_data_file_units 3`, `gendaylit -L`): the same light as illum's
   `efficacy = "weather"`, so that the comparison is of the light's transport alone.
+
+`--sensors 3,88-95` (0-based indices in the order above, inclusive ranges) and/or `--rows
+5.25,5.75` (the grid sensors at these y, m), with `--exact`: only those sensors, e.g. for a
+slow setting; DIR/SETTING-INPUTS-N-exact-subHASH.npz (N still the scene's sensor count) then
+holds their `indices` too, and annual_accuracy.py merges such files. The deep settings
+(`deep128k`, `deep128ku`: -ab 14 -lw 1e-9 -lr -14) give the bounces and the weights that
+-ab 7 -lw 1e-6 drops.
 """
 import argparse
 import hashlib
@@ -49,6 +56,13 @@ ar.SETTINGS.setdefault("high128k", {"mf": 4, "ab": 7, "ad": 131072, "lw": 1e-6})
 # The same with Radiance's uncorrelated sampling seeded from the clock (`-u+`): an
 # independent second sample of the reference, for its noise per sensor and their mean.
 ar.SETTINGS.setdefault("high128ku", {"mf": 4, "ab": 7, "ad": 131072, "lw": 1e-6, "seed": True})
+# The deep setting: twice the bounces and 1000× less weight cut-off (the light that -ab 7
+# -lw 1e-6 drops), the same samples. `-lr -14`: rcontrib's default -lr -10 caps every path
+# at 10 reflections, ambient bounces included, whatever -ab says ("deep128kr10": that cap,
+# for comparison).
+ar.SETTINGS.setdefault("deep128k", {"mf": 4, "ab": 14, "ad": 131072, "lw": 1e-9, "lr": -14})
+ar.SETTINGS.setdefault("deep128ku", {"mf": 4, "ab": 14, "ad": 131072, "lw": 1e-9, "lr": -14, "seed": True})
+ar.SETTINGS.setdefault("deep128kr10", {"mf": 4, "ab": 14, "ad": 131072, "lw": 1e-9})
 
 
 def grid_sensors(scene_path):
@@ -70,6 +84,38 @@ def grid_sensors(scene_path):
         pos.append(np.array(p["position"], float))
         nrm.append(np.array(p.get("normal", [0, 0, 1]), float))
     return np.array(pos), np.array(nrm)
+
+
+def parse_subset(spec, rows, positions):
+    """Sorted sensor indices (the scene's order, 0-based) of `spec` ("3,10-17": indices and
+    inclusive ranges) and `rows` ("4.25,4.75": every grid sensor whose y is one of these, m);
+    both empty: `None` (every sensor). An index out of range or a row with no sensor is an
+    error."""
+    if not spec and not rows:
+        return None
+    n, out = len(positions), set()
+    for part in filter(None, (spec or "").split(",")):
+        lo, _, hi = part.partition("-")
+        try:
+            a, b = int(lo), int(hi or lo)
+        except ValueError:
+            raise SystemExit(f"--sensors: {part!r} is not an index or a range a-b")
+        if not 0 <= a <= b < n:
+            raise SystemExit(f"--sensors: {part!r} is outside 0..{n - 1}")
+        out.update(range(a, b + 1))
+    for part in filter(None, (rows or "").split(",")):
+        hit = np.flatnonzero(np.abs(positions[:, 1] - float(part)) < 1e-6)
+        if len(hit) == 0:
+            raise SystemExit(f"--rows: no sensor at y = {part} m")
+        out.update(int(k) for k in hit)
+    return sorted(out)
+
+
+def subset_tag(indices):
+    """The cache files' name part of a sensor subset ("" for every sensor)."""
+    if indices is None:
+        return ""
+    return "-sub" + hashlib.sha1(repr(list(indices)).encode()).hexdigest()[:8]
 
 
 # ─── the exact-sun reference ───────────────────────────────────────────────────────────────
@@ -163,7 +209,8 @@ def dc_matrix(setting, scene, positions, normals, black, cache, tmp, env, cached
     geo = ar.radiance_geometry(scene, black=black)
     ab = 1 if black else s["ab"]
     pts = "".join(" ".join(f"{x:.9g}" for x in (*p, *n)) + "\n" for p, n in zip(positions, normals))
-    key = hashlib.sha1(repr((geo, pts, s["mf"], ab, s["ad"], s["lw"])).encode()).hexdigest()[:12]
+    lr = () if black or "lr" not in s else (s["lr"],)  # the key as before without -lr
+    key = hashlib.sha1(repr((geo, pts, s["mf"], ab, s["ad"], s["lw"]) + lr).encode()).hexdigest()[:12]
     f = os.path.join(cache, f"dc-{setting}{'-direct' if black else ''}{'-u' if seed else ''}-{len(positions)}-{key}.mtx")
     if os.path.exists(f):
         return f
@@ -174,7 +221,7 @@ def dc_matrix(setting, scene, positions, normals, black, cache, tmp, env, cached
     open(os.path.join(d, "sky.rad"), "w").write(ar.SKY.format(mf=s["mf"]))
     open(os.path.join(d, "sensors.pts"), "w").write(pts)
     procs = os.cpu_count() or 1
-    t, _, cpu = ar.timed_cpu(f"rfluxmtx -n {procs}{' -u+' if seed else ''} -I+ -y {len(positions)} -ab {ab} -ad {s['ad']} -lw {s['lw']} -faa < sensors.pts - sky.rad room.rad > dc.mtx", env=env, cwd=d)
+    t, _, cpu = ar.timed_cpu(f"rfluxmtx -n {procs}{' -u+' if seed else ''}{f' -lr {lr[0]}' if lr else ''} -I+ -y {len(positions)} -ab {ab} -ad {s['ad']} -lw {s['lw']} -faa < sensors.pts - sky.rad room.rad > dc.mtx", env=env, cwd=d)
     print(f"rfluxmtx {setting} -ab {ab}: {len(positions)} sensors, {t:.0f} s wall, {cpu:.0f} s CPU -> {f}", flush=True)
     os.replace(os.path.join(d, "dc.mtx"), f)
     return f
@@ -213,6 +260,8 @@ def main():
     ap.add_argument("--cache", required=True)
     ap.add_argument("--exact", action="store_true", help="the exact-sun reference (module doc)")
     ap.add_argument("--inputs", default="radiometric,photometric", help="with --exact: radiometric and/or photometric")
+    ap.add_argument("--sensors", default="", help="with --exact: only these sensors, 0-based indices and ranges ('64-79,3')")
+    ap.add_argument("--rows", default="", help="with --exact: only the grid sensors at these y (m, '4.25,4.75')")
     a = ap.parse_args()
     weather = a.weather or ar.default_weather()
     env = ar.radiance_env()
@@ -220,12 +269,16 @@ def main():
     tmp = tempfile.mkdtemp(prefix="illum-annual-ref-")
     scene = ar.scene_with_spacing(a.scene, None, tmp)
     pos, nrm = grid_sensors(scene)
+    sub = parse_subset(a.sensors, a.rows, pos)
+    if sub is not None and not a.exact:
+        raise SystemExit("--sensors / --rows: only with --exact")
+    idx = np.arange(len(pos)) if sub is None else np.array(sub)
     for s in a.settings.split(","):
         if a.exact:
             for inputs in a.inputs.split(","):
-                r = exact_reference(s, inputs, scene, pos, nrm, weather, a.cache, tmp, env)
-                out = os.path.join(a.cache, f"{s}-{inputs}-{len(pos)}-exact.npz")
-                np.savez(out, total=r["total_exact"], sun=r["sun"], hours=r["hours"], seconds=r["seconds"], positions=pos)
+                r = exact_reference(s, inputs, scene, pos[idx], nrm[idx], weather, a.cache, tmp, env)
+                out = os.path.join(a.cache, f"{s}-{inputs}-{len(pos)}-exact{subset_tag(sub)}.npz")
+                np.savez(out, total=r["total_exact"], sun=r["sun"], hours=r["hours"], seconds=r["seconds"], positions=pos[idx], indices=idx)
                 print(f"{s} {inputs}: {r['seconds']:.1f} s -> {out}", flush=True)
             continue
         r = ar.run_radiance(s, scene, pos, nrm, weather, tmp, env, sun=True)

@@ -103,11 +103,13 @@ fn a_partial_year_is_marked_in_the_summary_csv_and_maps() {
     let partial = ">a partial year: 144 of 8760 hours, the figures over these hours only (not annual metrics)</text>";
     let svg = std::fs::read_to_string(out.join("workplane_ase.svg")).unwrap();
     assert!(svg.contains(partial), "caption");
-    // The title says the period, and no ASE limit that 60 occupied hours cannot reach.
+    // The title says the hours its scale (0–60 h) is of, and no ASE limit that 60 occupied
+    // hours cannot reach.
+    let period = "over the 60 occupied hours of 144 hours (6 days), mean ";
     assert!(
-        svg.contains(
-            ">workplane — hours of direct sun above 1000 lx over 144 hours (6 days), mean "
-        ),
+        svg.contains(&format!(
+            ">workplane — hours of direct sun above 1000 lx {period}"
+        )),
         "ASE title"
     );
     assert!(
@@ -128,6 +130,16 @@ fn a_partial_year_is_marked_in_the_summary_csv_and_maps() {
     );
     let da = std::fs::read_to_string(out.join("workplane_da.svg")).unwrap();
     assert!(da.contains(partial), "DA caption");
+    // DA and UDI are shares of those 60 hours: their titles say so too.
+    assert!(
+        da.contains(&format!(">workplane — daylight autonomy DA300 {period}")),
+        "DA title"
+    );
+    let udi = std::fs::read_to_string(out.join("workplane_udi.svg")).unwrap();
+    assert!(
+        udi.contains(&format!(">workplane — UDI 300–3000 lx {period}")),
+        "UDI title"
+    );
     let _ = std::fs::remove_dir_all(&dir);
 }
 

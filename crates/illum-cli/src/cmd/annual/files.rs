@@ -88,33 +88,34 @@ fn unreachable_note(scale_note: &str, o: &illum::annual::Options, top: f64, unit
 }
 
 /// A map's title with the thresholds it was computed for (a picture read on its own):
-/// "daylight autonomy DA300", "hours of direct sun above 1000 lx (ASE: > 250 h)". The ASE
-/// map of a partial year or of more than a year (`hours` records) says the period, and names
-/// the ASE limit only when `reachable` (below the occupied hours).
+/// "daylight autonomy DA300", "hours of direct sun above 1000 lx (ASE: > 250 h)". Over a
+/// partial year or more than a year (`hours` records) every map's title says the hours its
+/// figures are over, the `occupied` ones — the ASE map's colour scale is 0 to them — of the
+/// file's: "… over the 60 occupied hours of 144 hours (6 days)". The ASE limit is named only
+/// when `reachable` (below the occupied hours).
 fn map_title(
     suffix: &str,
     what: &str,
     o: &illum::annual::Options,
     unit: &str,
-    (hours, reachable): (usize, bool),
+    (hours, occupied, reachable): (usize, usize, bool),
 ) -> String {
-    match suffix {
+    let mut t = match suffix {
         "da" => format!("{what} DA{}", fixed(o.da_threshold_lx, 0)),
-        "ase" => {
-            let mut t = format!(
-                "hours of direct sun above {} {unit}",
-                fixed(o.ase_threshold_lx, 0)
-            );
-            if !partial_year(hours).is_empty() || hours > illum::annual::LEAP_YEAR_HOURS {
-                t = format!("{t} over {}", illum::annual::covered(hours));
-            }
-            if reachable {
-                t = format!("{t} (ASE: > {} h)", fixed(o.ase_hours, 0));
-            }
-            t
-        }
+        "ase" => format!(
+            "hours of direct sun above {} {unit}",
+            fixed(o.ase_threshold_lx, 0)
+        ),
         _ => what.to_string(),
+    };
+    if !partial_year(hours).is_empty() || hours > illum::annual::LEAP_YEAR_HOURS {
+        let occ = illum::units::count(occupied, "occupied hour", "occupied hours");
+        t = format!("{t} over the {occ} of {}", illum::annual::covered(hours));
     }
+    if suffix == "ase" && reachable {
+        t = format!("{t} (ASE: > {} h)", fixed(o.ase_hours, 0));
+    }
+    t
 }
 
 /// The ASE map's mark of the `ase_hours` limit: its colour-bar label and its note, which
@@ -373,7 +374,13 @@ pub fn write_out(
                 let (top, mut note) = map_scale(u, w.occupied_hours, w.hours);
                 let o_m = &results.options.metrics;
                 let reachable = o_m.ase_hours < top && results.ase_reachable;
-                let what = map_title(suffix, what, o_m, unit, (w.hours, reachable));
+                let what = map_title(
+                    suffix,
+                    what,
+                    o_m,
+                    unit,
+                    (w.hours, w.occupied_hours, reachable),
+                );
                 let title = format!("{} — {what}, mean {} {u}", g.name, fixed(mean, 1));
                 let mark = (suffix == "ase" && reachable).then(|| ase_mark(shown, o_m));
                 if suffix == "ase" && !reachable {

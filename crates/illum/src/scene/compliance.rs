@@ -12,7 +12,7 @@ use toml::de::{DeTable, DeValue};
 /// The top-level names of the check tables.
 pub(super) const TABLES: [&str; 3] = ["task", "escape_route", "anti_panic"];
 
-const TASK_KEYS: [&str; 8] = [
+pub(super) const TASK_KEYS: [&str; 8] = [
     "name",
     "requirement",
     "corner",
@@ -34,8 +34,8 @@ pub const ROOM_TASK_KEYS: [&str; 9] = [
     "bands",
     "surfaces",
 ];
-const ROUTE_KEYS: [&str; 3] = ["name", "points", "width"];
-const AREA_KEYS: [&str; 4] = ["name", "corner", "edge1", "edge2"];
+pub(super) const ROUTE_KEYS: [&str; 3] = ["name", "points", "width"];
+pub(super) const AREA_KEYS: [&str; 4] = ["name", "corner", "edge1", "edge2"];
 
 /// The tables of one kind, as `top_level` sorted them.
 pub(super) type Tables<'a, 'i> = Vec<(&'a str, Vec<(&'a DeTable<'i>, usize)>)>;
@@ -87,7 +87,7 @@ fn rectangle(tb: &Table, scale: f64) -> Result<(DVec3, DVec3, DVec3), SceneError
 
 fn name(tb: &Table, kind: &str, i: usize) -> Result<String, SceneError> {
     Ok(tb
-        .str_opt("name")?
+        .name_opt()?
         .unwrap_or_else(|| format!("{kind} {}", i + 1)))
 }
 
@@ -234,7 +234,7 @@ pub(super) fn room_task(
     let ceiling = format!("{} ceiling", room.name);
     Ok(TaskArea {
         name: tb
-            .str_opt("name")?
+            .name_opt()?
             .unwrap_or_else(|| format!("{} task {}", room.name, i + 1)),
         task: row,
         corner: DVec3::new(x, y, room.elevation + h),

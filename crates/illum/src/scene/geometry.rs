@@ -144,7 +144,7 @@ pub(super) fn parse_surface(
 ) -> Result<SceneSurface, SceneError> {
     tb.check_allowed(kind.keys(), &format!("[[{kind}]]"))?;
     let name = tb
-        .str_opt("name")?
+        .name_opt()?
         .unwrap_or_else(|| format!("{} {}", kind.name(), index + 1));
     let reflectance = reflectance(tb)?;
     let glazing = glazing(tb)?;

@@ -14,6 +14,8 @@ mod kinds;
 mod lights;
 mod maintenance;
 mod observer;
+#[cfg(test)]
+mod reading_tests;
 mod room;
 pub use room::FloorArea;
 pub use room::{PlanOpening, RoomPlan};
@@ -369,15 +371,31 @@ struct TopLevel<'a, 'i> {
 }
 
 /// Parses scene text; `path` names it in messages, `base_dir` resolves relative files.
+/// An unknown key or table is the error reported, before any other (which it may have
+/// caused: a misspelt key is a missing one); of several, the one with the smallest line.
 pub fn parse(text: &str, path: &Path, base_dir: &Path) -> Result<Scene, SceneError> {
     let src = Source::new(text, path);
     let root = DeTable::parse(text).map_err(|e| toml_error(&src, &e))?;
-    let top = top_level(root.get_ref(), &src)?;
+    let scene = parse_tables(&root, &src, path, base_dir);
+    match src.take_unknown() {
+        Some(e) => Err(e),
+        None => scene,
+    }
+}
+
+/// [`parse`] of the parsed TOML.
+fn parse_tables(
+    root: &toml::Spanned<DeTable>,
+    src: &Source,
+    path: &Path,
+    base_dir: &Path,
+) -> Result<Scene, SceneError> {
+    let top = top_level(root.get_ref(), src)?;
     let mut warnings = top.annual_warnings.clone();
     let parsed = lights::parse_lights(
         &top.lights,
         &top.arrays,
-        &src,
+        src,
         base_dir,
         top.scale,
         &mut warnings,
@@ -395,7 +413,7 @@ pub fn parse(text: &str, path: &Path, base_dir: &Path) -> Result<Scene, SceneErr
     let mut room_tasks = Vec::new();
     let mut room_plans = Vec::new();
     for (i, (t, off)) in top.rooms.iter().enumerate() {
-        let tb = Table::new(t, value::numbered("room", i, t), *off, &src);
+        let tb = Table::new(t, value::numbered("room", i, t), *off, src);
         let r = room::parse_room(&tb, i, top.scale, &parsed.lights, parsed.quantity)?;
         surfaces.extend(r.surfaces);
         room_tasks.extend(r.tasks);
@@ -404,7 +422,7 @@ pub fn parse(text: &str, path: &Path, base_dir: &Path) -> Result<Scene, SceneErr
         workplanes.extend(r.workplane);
     }
     for (i, (t, off)) in top.grids.iter().enumerate() {
-        let tb = Table::new(t, value::numbered("grid", i, t), *off, &src);
+        let tb = Table::new(t, value::numbered("grid", i, t), *off, src);
         tb.check_allowed(&GRID_KEYS, "[[grid]]")?;
         grid_kinds.push(kinds::receiver_kind(&tb)?);
         grid_floors.push(None);
@@ -422,13 +440,13 @@ pub fn parse(text: &str, path: &Path, base_dir: &Path) -> Result<Scene, SceneErr
     let mut points = Vec::new();
     let mut point_kinds = Vec::new();
     for (i, (t, off)) in top.points.iter().enumerate() {
-        let tb = Table::new(t, value::numbered("point", i, t), *off, &src);
+        let tb = Table::new(t, value::numbered("point", i, t), *off, src);
         points.push(parse_point(&tb, i, top.scale)?);
         point_kinds.push(kinds::receiver_kind(&tb)?);
     }
     let mut observers = Vec::new();
     for (i, (t, off)) in top.observers.iter().enumerate() {
-        let tb = Table::new(t, value::numbered("observer", i, t), *off, &src);
+        let tb = Table::new(t, value::numbered("observer", i, t), *off, src);
         observers.extend(observer::parse_observers(&tb, i, top.scale)?);
     }
     let mut calc = top.calc;
@@ -439,7 +457,7 @@ pub fn parse(text: &str, path: &Path, base_dir: &Path) -> Result<Scene, SceneErr
     }
     for (kind, tables) in &top.surfaces {
         for (i, (t, off)) in tables.iter().enumerate() {
-            let tb = Table::new(t, value::numbered(kind.name(), i, t), *off, &src);
+            let tb = Table::new(t, value::numbered(kind.name(), i, t), *off, src);
             let s = geometry::parse_surface(&tb, *kind, i, top.scale, base_dir, &mut warnings)?;
             surfaces.push(s);
         }
@@ -449,7 +467,7 @@ pub fn parse(text: &str, path: &Path, base_dir: &Path) -> Result<Scene, SceneErr
         .iter()
         .enumerate()
         .map(|(i, (t, off))| {
-            let tb = Table::new(t, value::numbered("viewpoint", i, t), *off, &src);
+            let tb = Table::new(t, value::numbered("viewpoint", i, t), *off, src);
             viewpoint::parse_viewpoint(&tb, i, top.scale)
         })
         .collect::<Result<Vec<_>, _>>()?;
@@ -462,7 +480,7 @@ pub fn parse(text: &str, path: &Path, base_dir: &Path) -> Result<Scene, SceneErr
     // The rooms' surfaces come first; the spectral setup reads the tables' surfaces.
     let mut spectral = spectral::parse_setup(
         &tables,
-        &src,
+        src,
         base_dir,
         parsed.quantity,
         viewpoints.len(),
@@ -489,7 +507,7 @@ pub fn parse(text: &str, path: &Path, base_dir: &Path) -> Result<Scene, SceneErr
         ));
     }
     warnings.extend(maintenance::mixed_warning(&parsed.lights));
-    let mut checks = compliance::parse(&top.checks, &src, top.scale, &surfaces, parsed.quantity)?;
+    let mut checks = compliance::parse(&top.checks, src, top.scale, &surfaces, parsed.quantity)?;
     checks.tasks.extend(room_tasks);
     if grids.is_empty()
         && points.is_empty()
@@ -538,10 +556,17 @@ fn tables_and_keys() -> Vec<(&'static str, Vec<&'static str>)> {
     let mut light: Vec<&str> = LIGHT_TYPES.iter().flat_map(|t| t.allowed_keys()).collect();
     light.sort_unstable();
     light.dedup();
+    let names = |keys: &[SceneKey]| keys.iter().map(|k| k.name).collect::<Vec<_>>();
+    let mut observer = names(&OBSERVER_KEYS);
+    observer.push(VIEW_KEY.name);
     vec![
         ("[scene]", vec!["name", "units"]),
         ("[calc]", CALC_KEYS.to_vec()),
+        ("[annual]", names(&ANNUAL_KEYS)),
         ("[[light]]", light),
+        ("[[array]]", names(&array_keys())),
+        ("[[observer]]", observer),
+        ("[[viewpoint]]", names(&VIEWPOINT_KEYS)),
         ("[[grid]]", GRID_KEYS.to_vec()),
         ("[[point]]", POINT_KEYS.iter().map(|k| k.name).collect()),
         ("[[surface]]", SurfaceKind::Surface.keys().to_vec()),
@@ -551,6 +576,9 @@ fn tables_and_keys() -> Vec<(&'static str, Vec<&'static str>)> {
         ("[[room.opening]]", room::OPENING_KEYS.to_vec()),
         ("a room's workplane", room::WORKPLANE_KEYS.to_vec()),
         ("[[room.task]]", compliance::ROOM_TASK_KEYS.to_vec()),
+        ("[[task]]", compliance::TASK_KEYS.to_vec()),
+        ("[[escape_route]]", compliance::ROUTE_KEYS.to_vec()),
+        ("[[anti_panic]]", compliance::AREA_KEYS.to_vec()),
     ]
 }
 
@@ -726,7 +754,7 @@ fn top_level<'a, 'i>(root: &'a DeTable<'i>, src: &Source) -> Result<TopLevel<'a,
             "scene" => {
                 let tb = table("scene")?;
                 tb.check_allowed(&["name", "units"], "[scene]")?;
-                top.name = tb.str_opt("name")?;
+                top.name = tb.name_opt()?;
                 top.scale = scene_units(&tb)?;
             }
             "calc" => {
@@ -762,10 +790,10 @@ fn top_level<'a, 'i>(root: &'a DeTable<'i>, src: &Source) -> Result<TopLevel<'a,
     }
     // After the known tables, so that a sub-table whose parent is misspelled
     // (`[[rooms]]` above `[[room.opening]]`) gets the message that names both.
-    match first_unknown_table(root, src) {
-        Some(e) => Err(e),
-        None => Ok(top),
+    if let Some(e) = first_unknown_table(root, src) {
+        src.defer_unknown(e);
     }
+    Ok(top)
 }
 
 /// Whether `key` names a top-level table a scene has.

@@ -77,7 +77,7 @@ pub(super) fn parse_observers(
     allowed.push(VIEW_KEY.name);
     tb.check_allowed(&allowed, "[[observer]]")?;
     let name = tb
-        .str_opt("name")?
+        .name_opt()?
         .unwrap_or_else(|| format!("observer {}", i + 1));
     let view = tb.unit("view", None)?;
     if view.z.abs() > 1.0 - 1e-9 {

@@ -321,7 +321,7 @@ pub(super) fn parse_room(
 ) -> Result<Room, SceneError> {
     tb.check_allowed(&ROOM_KEYS, "[[room]]")?;
     let name = tb
-        .str_opt("name")?
+        .name_opt()?
         .unwrap_or_else(|| format!("room {}", index + 1));
     let outline = floor(tb, scale)?;
     let z0 = tb.f64_opt("elevation")?.unwrap_or(0.0) * scale;

@@ -32,11 +32,14 @@ pub(crate) fn found(v: &DeValue) -> String {
 
 /// The scene text, its file name for messages, and the byte offset where each line starts:
 /// the line of any offset is a binary search (the text is scanned once, so parsing stays
-/// linear in its size however many keys it has).
+/// linear in its size however many keys it has). It also keeps the unknown key (or table)
+/// met earliest in the file: reading goes on past one, so that the one reported is the first
+/// in the file, whatever order the tables are read in.
 pub(crate) struct Source<'a> {
     pub text: &'a str,
     pub path: &'a Path,
     line_starts: Vec<usize>,
+    unknown: std::cell::RefCell<Option<SceneError>>,
 }
 
 impl<'a> Source<'a> {
@@ -53,7 +56,22 @@ impl<'a> Source<'a> {
             text,
             path,
             line_starts,
+            unknown: Default::default(),
         }
+    }
+
+    /// Notes an unknown key or table; reading goes on (the key is as if absent). The one
+    /// with the smallest line is kept, for [`take_unknown`](Self::take_unknown).
+    pub fn defer_unknown(&self, e: SceneError) {
+        let mut kept = self.unknown.borrow_mut();
+        if kept.as_ref().is_none_or(|k| e.line < k.line) {
+            *kept = Some(e);
+        }
+    }
+
+    /// The unknown key or table with the smallest line, if any was noted.
+    pub fn take_unknown(&self) -> Option<SceneError> {
+        self.unknown.borrow_mut().take()
     }
 
     /// 1-based line of a byte offset.
@@ -270,17 +288,17 @@ impl<'a, 'i> Table<'a, 'i> {
             .map(|(name, off)| (name, self.src.line(off)))
     }
 
-    /// An error for the first key not in `allowed`, naming `what` the table is and suggesting
-    /// the key meant. Checked before any value is read, so that a misspelt key is reported
-    /// as such rather than as the missing key it was meant to be.
+    /// Notes (in the [`Source`]) the first key not in `allowed`, naming `what` the table is
+    /// and suggesting the key meant. Checked before any value is read, so that a misspelt key
+    /// is reported as such rather than as the missing key it was meant to be: [`super::parse`]
+    /// reports the noted key with the smallest line whatever error reading goes on to meet.
     pub fn check_allowed(&self, allowed: &[&str], what: &str) -> Result<(), SceneError> {
-        match self.first_unknown(allowed) {
-            None => Ok(()),
-            Some((name, line)) => {
-                let more = super::key_elsewhere(name, what, allowed);
-                Err(self.err_at(line, name, unknown_key_message(name, what, allowed, &more)))
-            }
+        if let Some((name, line)) = self.first_unknown(allowed) {
+            let more = super::key_elsewhere(name, what, allowed);
+            let m = unknown_key_message(name, what, allowed, &more);
+            self.src.defer_unknown(self.err_at(line, name, m));
         }
+        Ok(())
     }
 
     /// Errors for keys that were never asked for, naming `what` the table is and suggesting
@@ -294,14 +312,12 @@ impl<'a, 'i> Table<'a, 'i> {
             .map(|(k, _)| (k.get_ref().as_ref(), k.span().start))
             .filter(|(name, _)| !used.contains(*name))
             .min_by_key(|&(_, off)| off);
-        match first {
-            None => Ok(()),
-            Some((name, off)) => Err(self.err_at(
-                self.src.line(off),
-                name,
-                unknown_key_message(name, what, allowed, ""),
-            )),
+        if let Some((name, off)) = first {
+            let m = unknown_key_message(name, what, allowed, "");
+            self.src
+                .defer_unknown(self.err_at(self.src.line(off), name, m));
         }
+        Ok(())
     }
 
     /// The table's `name`, refused when empty or blank (a grid named `""` wrote
@@ -357,6 +373,9 @@ impl<'a, 'i> Table<'a, 'i> {
             }
         };
         match x {
+            Some(x) if x == 0.0 && underflows(&text) => {
+                Err(self.err_at(line, key, underflow(&text)))
+            }
             Some(x) if x.is_finite() => Ok(x),
             Some(x) => Err(self.err_at(line, key, not_finite(x, &text))),
             None => Err(self.err_at(line, key, "must be a decimal number")),
@@ -600,6 +619,22 @@ fn edit_distance(a: &str, b: &str) -> usize {
         prev = cur;
     }
     prev[b.len()]
+}
+
+/// Whether a float literal that reads as 0 is not one (`2e-400`: its digits are not all 0,
+/// the value is below the smallest double and rounds to 0).
+fn underflows(text: &str) -> bool {
+    let mantissa = text.split(['e', 'E']).next().unwrap_or("");
+    mantissa.bytes().any(|b| (b'1'..=b'9').contains(&b))
+}
+
+/// The message for a literal too small to be told from 0.
+fn underflow(text: &str) -> String {
+    let text = crate::io::printable(text);
+    format!(
+        "{text} is out of range: it is too small to be told from 0 (a double holds magnitudes down \
+         to about 4.9e-324); write 0 if 0 is meant"
+    )
 }
 
 /// The message for a number that is not finite: TOML's own `inf` or `nan`, or a literal

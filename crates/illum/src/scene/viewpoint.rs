@@ -57,7 +57,7 @@ pub(super) fn parse_viewpoint(tb: &Table, i: usize, scale: f64) -> Result<Viewpo
     let keys: Vec<&str> = VIEWPOINT_KEYS.iter().map(|k| k.name).collect();
     tb.check_allowed(&keys, "[[viewpoint]]")?;
     let name = tb
-        .str_opt("name")?
+        .name_opt()?
         .unwrap_or_else(|| format!("viewpoint {}", i + 1));
     let position = position(tb, scale)?;
     let gazes = match tb.raw("gaze") {

@@ -398,9 +398,7 @@ pub(super) fn parse_lights(
     };
     for (i, (t, off)) in arrays.iter().enumerate() {
         let tb = Table::new(t, numbered("array", i, t), *off, src);
-        let name = tb
-            .str_opt("name")?
-            .unwrap_or_else(|| format!("array {}", i + 1));
+        let name = tb.name_opt()?.unwrap_or_else(|| format!("array {}", i + 1));
         let mut cx = Context {
             scale,
             base,
@@ -445,7 +443,8 @@ fn read_light<'a, 'i>(
     if let Some((key, line)) = tb.first_unknown(&known) {
         let what = format!("a {name} light");
         let more = elsewhere(key, ty);
-        return Err(tb.err_at(line, key, unknown_key_message(key, &what, &allowed, &more)));
+        let m = unknown_key_message(key, &what, &allowed, &more);
+        src.defer_unknown(tb.err_at(line, key, m));
     }
     let given = emission(&tb, ty)?;
     Ok(Reader { tb, ty, given })
@@ -525,9 +524,7 @@ fn build_light(
     warnings: &mut Vec<String>,
 ) -> Result<Vec<SceneLight>, SceneError> {
     let Reader { tb, ty, given } = r;
-    let name = tb
-        .str_opt("name")?
-        .unwrap_or_else(|| format!("light {}", i + 1));
+    let name = tb.name_opt()?.unwrap_or_else(|| format!("light {}", i + 1));
     let mf = maintenance_factor(&tb)?;
     if mf.is_some() && matches!(ty.kind, LightKind::Sun | LightKind::Sky) {
         return Err(no_maintenance(&tb, ty));

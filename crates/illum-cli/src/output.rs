@@ -736,6 +736,26 @@ fn recorded(dir: &Path) -> std::collections::HashMap<String, (u64, u128)> {
     text.lines().filter_map(entry).collect()
 }
 
+/// Refuses a directory, FIFO or device at a set's [`SET_RECORD`] `path` with a message that
+/// says what the file is (the generic one said "write to a file, or give - for stdout", or
+/// only "it is a directory", leaving the user to guess what `.illum.set` is).
+fn refuse_record(path: &Path) -> CliResult {
+    let Some(m) = fs::metadata(path).ok().filter(|m| !m.is_file()) else {
+        return Ok(());
+    };
+    let what = match m.is_dir() {
+        true => "a directory".to_string(),
+        false => format!("not a regular file ({})", illum::io::file_type_name(&m)),
+    };
+    Err(CliError::input(format!(
+        "cannot write {}: it is {what}; {SET_RECORD} is the file in which illum records the files \
+         of the output set it writes into {} (so that a later run replaces only its own files): \
+         remove or rename what is there",
+        path.display(),
+        parent_dir(path).display()
+    )))
+}
+
 /// Refuses, before computing, what writing the set `names` and its [`SET_RECORD`] into `dir`
 /// would refuse ([`check_output_file`]: a directory or FIFO at either) and, without `force`,
 /// an existing file among them that no earlier run's set wrote as it is now (not in
@@ -744,6 +764,7 @@ fn recorded(dir: &Path) -> std::collections::HashMap<String, (u64, u128)> {
 /// wrote none), a usage error (exit 2).
 pub fn check_set_files(dir: &Path, names: &[String], force: bool, inputs: &[&Path]) -> CliResult {
     let record_path = dir.join(SET_RECORD);
+    refuse_record(&record_path)?;
     check_output_file(&record_path, true, inputs)?;
     let has_record = fs::symlink_metadata(&record_path).is_ok();
     let record = recorded(dir);
@@ -823,6 +844,7 @@ fn write_set_with(
     // the files not yet replaced unrecorded as they are (refused without --force), never a
     // replaced file unrecorded.
     let record = dir.join(SET_RECORD);
+    refuse_record(&record)?;
     let bytes = set_record(dir, &staged);
     staged.insert(
         0,

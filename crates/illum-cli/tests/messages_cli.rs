@@ -348,7 +348,7 @@ fn a_cylindrical_grid_under_overflowing_lights_says_one_thing() {
     assert_eq!(e.lines().count(), 1, "one message: {e}");
     assert!(
         e.starts_with(&format!(
-            "illum: error: {s}: grid 'g': a value is not finite: its horizontal_mean is inf: "
+            "illum: error: {s}: grid 'g': a value is not finite: its mean horizontal illuminance Eh is inf: "
         )),
         "{e}"
     );

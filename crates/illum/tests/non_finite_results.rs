@@ -40,7 +40,10 @@ fn error(text: &str) -> String {
 fn a_light_on_a_cylindrical_grids_axis_is_an_error_naming_the_mean_and_the_light() {
     let e = error(&(light("[0, 0, 1e-160]", "1000") + &grid("cylindrical", "")));
     assert!(e.starts_with("grid 'g': a value is not finite"), "{e}");
-    assert!(e.contains("horizontal_mean is inf"), "{e}");
+    assert!(
+        e.contains("its mean horizontal illuminance Eh is inf"),
+        "{e}"
+    );
     assert!(e.contains("1e-160 m from light 'lamp'"), "{e}");
 }
 

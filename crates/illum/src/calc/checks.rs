@@ -9,7 +9,7 @@ use super::results::{Criterion, DaylightFactor, Shadows, Verdict};
 use super::CalcError;
 use crate::geometry::bvh::{Bvh, Triangle};
 use crate::geometry::{Polygon, Side};
-use crate::illuminance::{CalcGrid, Receiver, Stats};
+use crate::illuminance::{CalcGrid, Receiver, ReceiverKind, Stats};
 use crate::light::{Light, LightOrigin};
 use crate::scene::{Requirement, Scene, SurfaceKind};
 use crate::shadow::{Occluders, ShadowOptions};
@@ -354,7 +354,7 @@ pub(super) fn dark_grid_warning(
     }
     let planar = matches!(
         scene.grid_kinds.get(k),
-        None | Some(crate::illuminance::ReceiverKind::Planar)
+        None | Some(ReceiverKind::Planar)
     );
     if !planar {
         // A cylindrical or other kind: its value does not follow edge1 × edge2, so no hint
@@ -688,7 +688,7 @@ pub(super) fn non_finite_error(scene: &Scene, results: &super::Results) -> Optio
             cause: format!(
                 "its {what} is not finite ({}): {}",
                 bad.value,
-                point_cause(scene, scene.points[k].receiver, bad.field())
+                point_cause(scene, k, bad.field())
             ),
         }),
         _ => Some(CalcError::ValueNotFinite {
@@ -699,27 +699,56 @@ pub(super) fn non_finite_error(scene: &Scene, results: &super::Results) -> Optio
 }
 
 /// Why grid `k`'s figure `bad` is not finite: a light at one of its receivers (the first
-/// found, for the receivers' own normal or the horizontal of `horizontal_mean`), else the
-/// finite values that overflow the figure.
+/// found, for the receivers' own kind and normal, or the horizontal illuminance of
+/// `horizontal_mean`), else the finite values that overflow the figure.
 fn grid_cause(scene: &Scene, k: usize, g: &super::GridResults, bad: &NonFinite) -> String {
     let grid = &scene.grids[k];
-    let normal = match bad.field() {
-        "horizontal_mean" => DVec3::Z,
-        _ => grid.normal(),
+    let horizontal = bad.field() == "horizontal_mean";
+    let (kind, normal) = match horizontal {
+        true => (ReceiverKind::Planar, DVec3::Z),
+        false => (kind_of(&scene.grid_kinds, k), grid.normal()),
     };
-    let head = format!("its {} is {}", bad.inner(), bad.value);
+    let figure = match horizontal {
+        true => "mean horizontal illuminance Eh".to_string(),
+        false => bad.inner(),
+    };
+    let head = format!("its {figure} is {}", bad.value);
     let receivers = (0..grid.len()).map(|i| Receiver {
         position: grid.point(i % grid.n1.max(1), i / grid.n1.max(1)),
         normal,
     });
-    if let Some(r) = receivers.into_iter().find(|r| light_overflows(scene, *r)) {
-        return format!("{head}: {}", super::not_finite_cause(scene, r));
+    if let Some(r) = receivers.clone().find(|r| light_overflows(scene, *r, kind)) {
+        return format!("{head}: {}", super::not_finite_cause(scene, r, kind));
     }
-    let largest = g.values.iter().fold(0.0f64, |m, v| m.max(v.abs()));
+    // The figures that were added up: the horizontal illuminances for Eh, else the values.
+    let parts: Vec<f64> = match horizontal {
+        true => receivers
+            .map(|r| direct(scene, r, ReceiverKind::Planar).sum())
+            .collect(),
+        false => g.values.clone(),
+    };
+    let which = match horizontal {
+        true => "points' horizontal illuminances",
+        false => "values",
+    };
+    let largest = parts.iter().fold(0.0f64, |m, v| m.max(v.abs()));
     format!(
-        "{head}, though each of its {} values is finite, the largest {largest:.3e}: they are too large to add up or divide in a double, whose largest is 1.8e308; lower the emissions",
-        g.values.len(),
+        "{head}, though each of its {} {which} is finite, the largest {largest:.3e}: they are too large to add up or divide in a double, whose largest is 1.8e308; lower the emissions",
+        parts.len(),
     )
+}
+
+/// The receiver kind of grid or point `k` (planar when the scene lists none).
+fn kind_of(kinds: &[ReceiverKind], k: usize) -> ReceiverKind {
+    kinds.get(k).copied().unwrap_or(ReceiverKind::Planar)
+}
+
+/// Each light's unoccluded direct light at `r` on a receiver of `kind`.
+fn direct(scene: &Scene, r: Receiver, kind: ReceiverKind) -> impl Iterator<Item = f64> + '_ {
+    scene
+        .lights
+        .iter()
+        .map(move |l| super::kinds::unoccluded(l.light.as_ref(), r.position, kind, r.normal))
 }
 
 /// The error for point `k` (`p`, its results) when its value or its horizontal
@@ -732,42 +761,41 @@ pub(super) fn point_error(scene: &Scene, k: usize, p: &super::PointResult) -> Op
         let h = p.horizontal.filter(|h| !h.is_finite())?;
         ("horizontal illuminance", h, "horizontal")
     };
-    let r = scene.points.get(k)?.receiver;
+    scene.points.get(k)?;
     Some(CalcError::PointNotFinite {
         point: p.name.clone(),
         cause: format!(
             "its {what} is not finite ({value}): {}",
-            point_cause(scene, r, field)
+            point_cause(scene, k, field)
         ),
     })
 }
 
-/// Why a point's figure `field` is not finite (the horizontal illuminance's normal for
-/// `horizontal`, else the point's own).
-fn point_cause(scene: &Scene, r: Receiver, field: &str) -> String {
-    let normal = if field == "horizontal" {
-        DVec3::Z
-    } else {
-        r.normal
-    };
-    super::not_finite_cause(scene, Receiver { normal, ..r })
+/// Why point `k`'s figure `field` is not finite: the horizontal illuminance (planar, facing
+/// +z) for `horizontal`, else the point's own kind and normal.
+fn point_cause(scene: &Scene, k: usize, field: &str) -> String {
+    let r = scene.points[k].receiver;
+    if field == "horizontal" {
+        let r = Receiver {
+            normal: DVec3::Z,
+            ..r
+        };
+        return super::not_finite_cause(scene, r, ReceiverKind::Planar);
+    }
+    super::not_finite_cause(scene, r, kind_of(&scene.point_kinds, k))
 }
 
-/// Whether the lights' direct illuminance at `r` is not finite (one light's, or their sum)
-/// or a light is nearer than [`super::OVERFLOW_DISTANCE_M`], so that
+/// Whether the lights' direct light at `r` on a receiver of `kind` is not finite (one
+/// light's, or their sum) or a light is nearer than [`super::OVERFLOW_DISTANCE_M`], so that
 /// [`super::not_finite_cause`] names it.
-fn light_overflows(scene: &Scene, r: Receiver) -> bool {
-    let values = scene
-        .lights
-        .iter()
-        .map(|l| l.light.illuminance(r.position, r.normal));
+fn light_overflows(scene: &Scene, r: Receiver, kind: ReceiverKind) -> bool {
     let near = scene.lights.iter().any(|l| {
         l.light
             .position()
             .is_some_and(|q| super::distance(q, r.position) < super::OVERFLOW_DISTANCE_M)
     });
     // The sum is not finite also where each light's value is (their sum overflows).
-    near || !values.sum::<f64>().is_finite()
+    near || !direct(scene, r, kind).sum::<f64>().is_finite()
 }
 
 #[cfg(test)]

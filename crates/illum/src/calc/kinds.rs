@@ -140,6 +140,30 @@ fn closed_forms(
         .collect()
 }
 
+/// A light's unoccluded direct light at `p` on a receiver of `kind` (`normal` is a planar
+/// receiver's), lx or W/m²: E⊥ × the kind's factor for a point-like or distant light (as
+/// [`closed_forms`]), the kind's quadrature over planar illuminances for an extended one.
+/// The figure that a message about a value that is not finite examines.
+pub(crate) fn unoccluded(l: &dyn Light, p: DVec3, kind: ReceiverKind, normal: DVec3) -> f64 {
+    if kind.is_planar() {
+        return l.illuminance(p, normal);
+    }
+    let d = match l.origin() {
+        LightOrigin::Point(q) => (q - p).normalize_or_zero(),
+        LightOrigin::Direction(t) => -t.normalize(),
+        LightOrigin::Area => {
+            let nodes = kind.nodes(normal);
+            return nodes.iter().map(|(n, w)| w * l.illuminance(p, *n)).sum();
+        }
+    };
+    let f = kind.factor(normal, d);
+    if f > 0.0 && d != DVec3::ZERO {
+        l.illuminance(p, d) * f
+    } else {
+        0.0
+    }
+}
+
 /// A grid's light by part: the planar engine for a planar grid, else [`evaluate_kind`] at
 /// its cell centres (row-major, edge-1 index fastest).
 pub(super) fn grid_components(

@@ -36,7 +36,7 @@ pub use results::{
     Shadows, SurfaceResult, Verdict, SCHEMA,
 };
 
-use crate::illuminance::{CalcGrid, Receiver, Receivers, Stats};
+use crate::illuminance::{CalcGrid, Receiver, ReceiverKind, Receivers, Stats};
 use crate::progress::Cancelled;
 use crate::radiosity::RadiosityError;
 use crate::scene::Scene;
@@ -201,6 +201,7 @@ pub fn run_prepared(
                         position: g.point(k % g.n1.max(1), k / g.n1.max(1)),
                         normal: g.normal(),
                     },
+                    kind,
                 ),
             });
         }
@@ -390,15 +391,16 @@ const OVERFLOW_DISTANCE_M: f64 = 1e-100;
 /// is not finite is named — with its distance when it is within [`OVERFLOW_DISTANCE_M`]
 /// ("the receiver at (0, 0, 0) m is 1e-154 m from light 'downlight': …"); otherwise the
 /// lights whose finite values overflow their sum, or, when neither, that the cause could not
-/// be attributed to a light's direct light.
-pub fn not_finite_cause(scene: &Scene, r: Receiver) -> String {
+/// be attributed to a light's direct light. The figure examined is the receiver's own, of
+/// its `kind` (a cylindrical receiver's, not the planar illuminance on its normal).
+pub fn not_finite_cause(scene: &Scene, r: Receiver, kind: ReceiverKind) -> String {
     let fmt = crate::units::format_number;
     let p = r.position;
     let at = format!("({}, {}, {}) m", fmt(p.x), fmt(p.y), fmt(p.z));
     let values: Vec<(&crate::scene::SceneLight, f64)> = scene
         .lights
         .iter()
-        .map(|l| (l, l.light.illuminance(p, r.normal)))
+        .map(|l| (l, kinds::unoccluded(l.light.as_ref(), p, kind, r.normal)))
         .collect();
     let bad: Vec<_> = values.iter().filter(|(_, v)| !v.is_finite()).collect();
     if let Some(&&(l, v)) = bad.first() {

@@ -102,6 +102,8 @@ pub(super) fn observers(
             c0: r.c0,
         })
         .collect();
+    // Warnings that are the observer's result as a whole go to the run's warnings too.
+    let mut lifted = Vec::new();
     let out = scene
         .observers
         .iter()
@@ -127,7 +129,12 @@ pub(super) fn observers(
                         view: o.view,
                     };
                     match observer_ugr(&obs, &placed, lb) {
-                        Ok(u) => fill(&mut res, &u, &rated),
+                        Ok(u) => {
+                            fill(&mut res, &u, &rated);
+                            lifted.extend(
+                                out_of_range(&u).map(|w| format!("observer '{}': {w}", o.name)),
+                            );
+                        }
                         Err(e) => res.warnings.push(e.to_string()),
                     }
                 }
@@ -139,7 +146,17 @@ pub(super) fn observers(
             res
         })
         .collect();
+    warnings.extend(lifted);
     Ok((out, warnings))
+}
+
+/// The rating's warning that its UGR is outside the range the formula is validated for, if
+/// it has one (a figure about the whole result, shown with the run's warnings as well).
+fn out_of_range(u: &UgrResult) -> Option<String> {
+    u.warnings
+        .iter()
+        .find(|w| matches!(w, GlareWarning::OutOfRange { .. }))
+        .map(ToString::to_string)
 }
 
 /// The rating's figures, with the luminaires named.

@@ -155,6 +155,25 @@ pub fn format_time(unix_s: f64) -> String {
     }
 }
 
+/// The UTC offset a time is written with, seconds east of UTC (`+02:00` → 7200, `Z` → 0),
+/// for showing the instants of an answer as the user wrote theirs.
+pub fn parse_offset_s(s: &str) -> Result<i32, TimeError> {
+    Ok(parse_zoned(s.trim())?.offset().local_minus_utc())
+}
+
+/// ISO 8601 to the second at the UTC offset `offset_s` (seconds east):
+/// `2026-06-21T12:00:00+02:00`; in UTC (`…Z`, as [`format_time`]) for an offset of 0.
+pub fn format_time_at(unix_s: f64, offset_s: i32) -> String {
+    let secs = unix_s.round() as i64;
+    let zone = FixedOffset::east_opt(offset_s);
+    match (DateTime::<Utc>::from_timestamp(secs, 0), zone) {
+        (Some(d), Some(z)) if offset_s != 0 => d
+            .with_timezone(&z)
+            .to_rfc3339_opts(SecondsFormat::Secs, false),
+        _ => format_time(unix_s),
+    }
+}
+
 /// Seconds in a duration: a positive number with `s`, `min` (or `m`), `h` or `d`.
 pub fn parse_duration(s: &str) -> Result<f64, TimeError> {
     let fail = |reason: String| TimeError::Duration {

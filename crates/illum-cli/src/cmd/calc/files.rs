@@ -225,10 +225,24 @@ fn tasks_on(scene: &Scene, g: &CalcGrid) -> Vec<PlanTask> {
     tasks.chain(panic).collect()
 }
 
+/// Most characters of a base file name taken from a grid's (or point's) name: with the
+/// longest suffix (`_melanopic_edi.png`) and a few `_` to keep names apart, well within
+/// the 255 bytes a file name may have on common file systems (a 275-character grid name
+/// failed with "File name too long").
+pub(crate) const MAX_BASE_CHARS: usize = 100;
+
 /// A grid's name as a file name: characters other than letters, digits, `-` and `_` become
-/// `_`, leading and trailing ones dropped; empty for a name with no ASCII letter or digit
-/// ([`unique_bases`] names its files after its kind).
+/// `_`, leading and trailing ones dropped, cut to [`MAX_BASE_CHARS`]; empty for a name with
+/// no ASCII letter or digit ([`unique_bases`] names its files after its kind).
 pub(crate) fn file_name(name: &str) -> String {
+    let s = safe_chars(name);
+    let cut = &s[..s.len().min(MAX_BASE_CHARS)];
+    cut.trim_end_matches('_').to_string()
+}
+
+/// `name` with characters other than ASCII letters, digits, `-` and `_` as `_`, `_` trimmed
+/// from both ends (ASCII only, so a byte is a character).
+fn safe_chars(name: &str) -> String {
     let s: String = name
         .chars()
         .map(|c| {
@@ -285,7 +299,8 @@ fn literal(name: &str) -> String {
     let safe = name
         .chars()
         .all(|c| c.is_ascii_alphanumeric() || c == '-' || c == '_');
-    if safe && name.chars().any(|c| c.is_ascii_alphanumeric()) {
+    let short = name.len() <= MAX_BASE_CHARS;
+    if safe && short && name.chars().any(|c| c.is_ascii_alphanumeric()) {
         name.to_string()
     } else {
         String::new()
@@ -306,12 +321,15 @@ pub(crate) fn renamed_warning(
     let renamed: Vec<String> = names
         .iter()
         .zip(bases)
-        .filter(|((_, n), b)| !safe(n) || (file_name(n) != **b && literal(n) != **b))
+        .filter(|((_, n), b)| {
+            let cut = safe_chars(n).len() > MAX_BASE_CHARS;
+            !safe(n) || cut || (file_name(n) != **b && literal(n) != **b)
+        })
         .map(|((what, n), b)| format!("{what} '{}' → {}", illum::io::printable(n), first(b)))
         .collect();
     (!renamed.is_empty()).then(|| {
         format!(
-            "file names: {} (a name with no ASCII letter or digit is written as its kind, \"grid\" or \"point\", and a name another one's files already have gets a \"_\" added; see docs/cli.md)",
+            "file names: {} (a name with no ASCII letter or digit is written as its kind, \"grid\" or \"point\", a name longer than {MAX_BASE_CHARS} characters is cut to {MAX_BASE_CHARS}, and a name another one's files already have gets a \"_\" added; see docs/cli.md)",
             renamed.join(", ")
         )
     })

@@ -73,12 +73,39 @@ pub fn run(a: &ReportArgs) -> CliResult {
         output::write_file(p, &bytes, a.force, &inputs)?;
     }
     if !a.quiet {
-        stderr_line!("illum: wrote {}", a.output.display());
+        stderr_line!("{}", wrote_line(&a.output, a.pdf.as_deref()));
     }
     Ok(())
+}
+
+/// "illum: wrote report.html and report.pdf": every file written (the PDF was left out).
+fn wrote_line(html: &Path, pdf: Option<&Path>) -> String {
+    match pdf {
+        Some(p) => format!("illum: wrote {} and {}", html.display(), p.display()),
+        None => format!("illum: wrote {}", html.display()),
+    }
 }
 
 fn same_path(a: &Path, b: &Path) -> bool {
     let abs = |p: &Path| std::path::absolute(p).unwrap_or_else(|_| p.to_path_buf());
     abs(a) == abs(b)
+}
+
+#[cfg(test)]
+mod wrote_tests {
+    use std::path::Path;
+
+    /// `--pdf` names the PDF beside the HTML (it said only "wrote report.html").
+    #[test]
+    fn the_wrote_line_names_the_pdf_too() {
+        let html = Path::new("out/report.html");
+        assert_eq!(
+            super::wrote_line(html, Some(Path::new("out/report.pdf"))),
+            "illum: wrote out/report.html and out/report.pdf"
+        );
+        assert_eq!(
+            super::wrote_line(html, None),
+            "illum: wrote out/report.html"
+        );
+    }
 }

@@ -5,8 +5,9 @@ use super::PositionArgs;
 use crate::error::{CliError, CliResult};
 use crate::output::{self, Stream};
 use illum::sun_sky::spa::{self, Site, SolarPosition};
-use illum::sun_sky::time::{format_time, parse_duration, parse_time};
-use illum::units::format_number;
+use illum::sun_sky::time::{
+    format_time, format_time_at, parse_duration, parse_offset_s, parse_time,
+};
 use serde::{Serialize, Serializer};
 use std::io::Write;
 
@@ -90,7 +91,8 @@ fn parse(flag: &str, v: &str) -> CliResult<f64> {
 pub(super) fn run(a: &PositionArgs) -> CliResult {
     let s = site(a)?;
     if let Some(t) = &a.time {
-        return instant(a, &s, parse("time", t)?);
+        let offset = parse_offset_s(t).map_err(|e| CliError::usage(format!("--time: {e}")))?;
+        return instant(a, &s, parse("time", t)?, offset);
     }
     let (Some(from), Some(to)) = (&a.from, &a.to) else {
         return Err(CliError::usage("give --time, or --from and --to"));
@@ -123,8 +125,9 @@ pub(super) fn run(a: &PositionArgs) -> CliResult {
     output::finish_stdout(written.and_then(|()| out.flush()))
 }
 
-/// One instant, with its day's sunrise, transit and sunset.
-fn instant(a: &PositionArgs, s: &Site, t: f64) -> CliResult {
+/// One instant, with its day's sunrise, transit and sunset; the text gives the times at
+/// the input's UTC offset `offset_s` (the instant in UTC too), the JSON in UTC.
+fn instant(a: &PositionArgs, s: &Site, t: f64, offset_s: i32) -> CliResult {
     let dt = a.delta_t.unwrap_or_else(|| spa::delta_t_estimate(t));
     let p = spa::position(t, s, dt);
     let times = spa::sun_times(t, s, dt);
@@ -135,14 +138,15 @@ fn instant(a: &PositionArgs, s: &Site, t: f64) -> CliResult {
     if a.json {
         return output::print_json(&j);
     }
-    let event = |e: &Option<Option<String>>| {
-        e.clone()
-            .flatten()
-            .unwrap_or_else(|| "none (polar day or night)".into())
+    let local = |t: f64| format_time_at(t, offset_s);
+    let event = |e: Option<f64>| e.map_or_else(|| "none (polar day or night)".into(), local);
+    let time = match offset_s {
+        0 => j.time.clone(),
+        _ => format!("{} ({})", local(t), j.time),
     };
     let text = format!(
         "time                 {}\nzenith               {:.5}° (topocentric, without refraction)\napparent zenith      {:.5}°\nazimuth              {:.5}° (from north, eastward)\nelevation            {:.5}° (apparent)\ndeclination          {:.5}°\nhour angle           {:.5}°\nequation of time     {:.4} min\nearth–sun distance   {:.6} AU\nsunrise              {}\ntransit              {}\nsunset               {}\nΔT                   {} s\n",
-        j.time,
+        time,
         j.zenith_deg,
         j.apparent_zenith_deg,
         j.azimuth_deg,
@@ -151,12 +155,18 @@ fn instant(a: &PositionArgs, s: &Site, t: f64) -> CliResult {
         j.hour_angle_deg,
         j.equation_of_time_min,
         j.distance_au,
-        event(&j.sunrise),
-        j.transit.clone().unwrap_or_default(),
-        event(&j.sunset),
-        format_number(dt)
+        event(times.sunrise),
+        local(times.transit),
+        event(times.sunset),
+        delta_t_text(dt)
     );
     output::print_str(&text)
+}
+
+/// ΔT as the text shows it: to 0.1 s, what an estimate of it is worth (the Espenak–Meeus
+/// polynomial printed 75.36412589465655).
+fn delta_t_text(dt: f64) -> String {
+    format!("{dt:.1}")
 }
 
 /// A series of `n` instants `t0 + k step` (Unix seconds) at one site.

@@ -385,6 +385,13 @@ fn plan_title(svg: &mut Svg, title: &str, width: f64) {
     }
 }
 
+/// The height a title takes below its first line, px: 0 for one line, the second line's
+/// ([`plan_title`]'s step) for two.
+fn title_extra_px(title: &str, width: f64) -> f64 {
+    let lines = title_lines(title, width);
+    lines.iter().skip(1).map(|(_, px)| px + 4.0).sum()
+}
+
 /// The smallest size of a title's line, px: below it a long title goes on two lines (it was
 /// set down to 6 px, unreadable).
 const TITLE_MIN_PX: f64 = 11.0;
@@ -762,6 +769,11 @@ fn false_colour_with(
     }
     let width = 900.0;
     let mut l = plan_layout(f, width - 90.0);
+    // A title on two lines: the plot and the colour bar (its unit above it) lower by the
+    // second line, which ran into the unit.
+    let extra = title_extra_px(title, width);
+    l.top += extra;
+    l.height += extra;
     let any_masked = (0..f.values.len()).any(|k| f.masked(k));
     if let Some(s) = fixed {
         // Room for the scale's note, the excluded cells' line, the mark's and the glazing's.
@@ -1006,6 +1018,36 @@ mod tests {
             // The first tick is the corner's scene coordinate.
             assert!(svg.contains(">0.5</text>"));
         }
+    }
+
+    /// A false-colour title on two lines keeps clear of the colour bar's unit above the bar
+    /// (the second line ran into it); a one-line title leaves the layout as it was.
+    #[test]
+    fn a_two_line_false_colour_title_clears_the_units_line() {
+        let v: Vec<f64> = (0..16).map(|k| k as f64).collect();
+        let f = Field::new(4, 4, 2.0, 2.0, &v);
+        let y_of = |svg: &str, text: &str| -> Vec<f64> {
+            svg.match_indices(&format!(">{text}</text>"))
+                .map(|(i, _)| {
+                    let tag = &svg[svg[..i].rfind("<text").unwrap()..i];
+                    let y = tag.split("y=\"").nth(1).unwrap();
+                    y[..y.find('"').unwrap()].parse().unwrap()
+                })
+                .collect()
+        };
+        let long = "ground floor open plan workplane of the east wing, by the windows — hours of direct sun above 1000 lx in the year (ASE: 250 h), mean 123.4 h";
+        let lines = title_lines(long, 900.0);
+        assert_eq!(lines.len(), 2, "{lines:?}");
+        let svg = false_colour_svg(&f, long, "UNIT", &[], &[]).unwrap();
+        let second = y_of(&svg, &lines[1].0)[0];
+        let unit = y_of(&svg, "UNIT")[0];
+        // The unit's capitals rise about 0.73 of its size; the title descends about 0.24.
+        assert!(
+            unit - 0.73 * NAME_PX > second + 0.24 * lines[1].1,
+            "unit at {unit}, title's second line at {second}"
+        );
+        let one = false_colour_svg(&f, "short", "UNIT", &[], &[]).unwrap();
+        assert_eq!(y_of(&one, "UNIT")[0], 58.0);
     }
 
     /// A title too long for the picture (a 43-character grid name before the ASE map's

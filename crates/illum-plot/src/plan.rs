@@ -30,7 +30,8 @@ pub enum PlanKind {
     /// a skylight (a blue outline). A label "glazed" adds the white centre line of a pane.
     Opening,
     /// A task area's immediate surrounding or background band's outer edge: an orange
-    /// dashed outline.
+    /// dashed outline. Its label, not drawn, says which ("surrounding" or "background"),
+    /// for the legend.
     TaskBand,
 }
 
@@ -132,16 +133,29 @@ impl Plan {
         let has = |k: PlanKind| self.items.iter().any(|i| i.kind == k);
         let linear = |i: &PlanItem| i.kind == PlanKind::Luminaire && i.points.len() >= 2;
         let point = |i: &PlanItem| i.kind == PlanKind::Luminaire && i.points.len() < 2;
+        let tasks = match (
+            self.band_shows("surrounding"),
+            self.band_shows("background"),
+        ) {
+            (true, true) => {
+                "orange: task and anti-panic areas (dashed: 0.5 m surroundings, 3 m backgrounds)"
+            }
+            (true, false) => "orange: task and anti-panic areas (dashed: 0.5 m surroundings)",
+            (false, true) => "orange: task and anti-panic areas (dashed: 3 m backgrounds)",
+            (false, false) => "orange: task and anti-panic areas",
+        };
         let lines = [
             vec![
                 (has(PlanKind::Surface), "grey: surfaces"),
                 (has(PlanKind::Room), "black: rooms' walls"),
-                (has(PlanKind::Opening), "blue: openings (white line: glazed)"),
+                (
+                    has(PlanKind::Opening),
+                    "blue: openings (white line: glazed)",
+                ),
                 (has(PlanKind::Grid), "blue dashed: grids"),
             ],
             vec![
-                (has(PlanKind::Task) && has(PlanKind::TaskBand), "orange: task and anti-panic areas (dashed: 0.5 m surroundings, 3 m backgrounds)"),
-                (has(PlanKind::Task) && !has(PlanKind::TaskBand), "orange: task and anti-panic areas"),
+                (has(PlanKind::Task), tasks),
                 (has(PlanKind::Route), "green: escape routes"),
             ],
             vec![
@@ -158,6 +172,32 @@ impl Plan {
             })
             .filter(|l| !l.is_empty())
             .collect()
+    }
+}
+
+impl Plan {
+    /// Whether some of a [`PlanKind::TaskBand`] labelled `label` ("surrounding",
+    /// "background"; a band without a label counts as either) lies inside the drawn area:
+    /// the bands are not in its bounds, and a 3 m background is often wholly outside it
+    /// (the legend named "3 m backgrounds" that did not show).
+    fn band_shows(&self, label: &str) -> bool {
+        let Some(((x0, y0), (x1, y1))) = self.bounds() else {
+            return false;
+        };
+        let inside = |p: (f64, f64)| p.0 > x0 && p.0 < x1 && p.1 > y0 && p.1 < y1;
+        self.items
+            .iter()
+            .filter(|i| i.kind == PlanKind::TaskBand && (i.label.is_empty() || i.label == label))
+            .any(|i| {
+                let n = i.points.len();
+                (0..n).any(|k| {
+                    let (a, b) = (i.points[k], i.points[(k + 1) % n]);
+                    (0..8).any(|j| {
+                        let t = j as f64 / 8.0;
+                        inside((a.0 + (b.0 - a.0) * t, a.1 + (b.1 - a.1) * t))
+                    })
+                })
+            })
     }
 }
 
@@ -320,6 +360,40 @@ mod tests {
             label: label.into(),
             points: points.to_vec(),
         }
+    }
+
+    /// A task's 3 m background wholly outside the drawn area (a room's walls bound it) is
+    /// not named in the legend; its 0.5 m surrounding, inside, is.
+    #[test]
+    fn the_legend_names_only_the_task_bands_that_show() {
+        let square = |c: f64, a: f64| {
+            [
+                (c - a, c - a),
+                (c + a, c - a),
+                (c + a, c + a),
+                (c - a, c + a),
+            ]
+        };
+        let plan = |background: f64| Plan {
+            title: "t".into(),
+            items: vec![
+                item(PlanKind::Room, "r", &square(0.0, 5.0)),
+                item(PlanKind::Task, "desk", &square(0.0, 0.5)),
+                item(PlanKind::TaskBand, "surrounding", &square(0.0, 1.0)),
+                item(PlanKind::TaskBand, "background", &square(0.0, background)),
+            ],
+        };
+        let svg = plan(4.0).to_svg(800.0).unwrap();
+        assert!(
+            svg.contains("(dashed: 0.5 m surroundings, 3 m backgrounds)"),
+            "{svg}"
+        );
+        let svg = plan(9.0).to_svg(800.0).unwrap();
+        assert!(
+            svg.contains("orange: task and anti-panic areas (dashed: 0.5 m surroundings)<"),
+            "{svg}"
+        );
+        assert!(!svg.contains("backgrounds"), "{svg}");
     }
 
     /// The legend names only what the plan draws: no rooms, openings, task areas, escape

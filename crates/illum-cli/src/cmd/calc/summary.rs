@@ -305,7 +305,7 @@ fn interreflection(t: &mut String, ir: &Interreflection, flux: &str) {
         ir.patches,
         illum::units::count(ir.iterations, "sweep", "sweeps"),
         if ir.converged { "" } else { " (NOT converged)" },
-        format_fixed_like(ir.residual_flux, 1, ir.emitted_flux),
+        residual_text(ir.residual_flux, ir.emitted_flux),
         ir.residual_fraction,
         format_fixed(ir.emitted_flux, 1)
     );
@@ -317,6 +317,16 @@ fn interreflection(t: &mut String, ir: &Interreflection, flux: &str) {
         );
     }
     surfaces(t, &ir.surfaces);
+}
+
+/// The undistributed flux as the summary shows it: one decimal (in the form of the emitted
+/// flux), or "< 0.05" for a flux that is not 0 but would show as 0.0 beside its share (it
+/// read "0.0 lm (3.1e-7 of …)").
+fn residual_text(residual: f64, emitted: f64) -> String {
+    if residual != 0.0 && residual.abs() < 0.05 {
+        return "< 0.05".into();
+    }
+    format_fixed_like(residual, 1, emitted)
 }
 
 /// The surface table: E, M (one decimal) and L (two), each column in the form of its

@@ -323,16 +323,16 @@ pub fn plan_of(scene: &Scene) -> Plan {
     for t in &c.tasks {
         push(PlanKind::Task, &t.name, rect(t.corner, t.edge1, t.edge2));
         if t.bands {
-            for d in [
-                SURROUNDING_WIDTH_M,
-                SURROUNDING_WIDTH_M + BACKGROUND_WIDTH_M,
+            for (d, which) in [
+                (SURROUNDING_WIDTH_M, "surrounding"),
+                (SURROUNDING_WIDTH_M + BACKGROUND_WIDTH_M, "background"),
             ] {
                 let (u, v) = (
                     t.edge1.normalize_or_zero() * d,
                     t.edge2.normalize_or_zero() * d,
                 );
                 let band = rect(t.corner - u - v, t.edge1 + 2.0 * u, t.edge2 + 2.0 * v);
-                push(PlanKind::TaskBand, "", band);
+                push(PlanKind::TaskBand, which, band);
             }
         }
     }

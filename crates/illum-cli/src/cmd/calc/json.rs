@@ -292,6 +292,40 @@ mod tests {
         assert_eq!(r.grids[1].values.len(), (2 * BATCH + 1) * PIECE + 7);
     }
 
+    /// Names that hold the marker's text, quotes, backslashes and a newline, in grids and in
+    /// the scene's name: the marks are the grids' own (one per grid, none taken from a
+    /// name), and the document is serde_json's bytes.
+    #[test]
+    fn names_that_look_like_the_marker_are_not_taken_for_it() {
+        let text = r#"{"schema":1,"scene":"s \"values\":[] \\","quantity":"illuminance",
+            "unit":"lx","grids":[],"points":[]}"#;
+        let mut r: Results = serde_json::from_str(text).unwrap();
+        let names = [
+            r#""values":[]"#,
+            r#"\""#,
+            "a\\nb\n\"values\":[]\n",
+            r#"x","values":[],"y":""#,
+            "\\",
+        ];
+        for (k, name) in names.iter().enumerate() {
+            let g = format!(
+                r#"{{"name":{},"points":[1,1],"values":[],"min":0.0,"max":0.0,
+                "mean":0.0,"u0":0.0,"ud":0.0}}"#,
+                serde_json::to_string(name).unwrap()
+            );
+            let mut g: GridResults = serde_json::from_str(&g).unwrap();
+            g.values = vec![k as f64 + 0.25; k + 1];
+            r.grids.push(g);
+        }
+        let doc = document(&mut r).unwrap();
+        assert_eq!(doc.marks.len(), names.len(), "the skeleton's marks");
+        let expected = serde_json::to_vec(&r).unwrap();
+        assert_eq!(joined(&mut r, 7), expected);
+        let back: Results = serde_json::from_slice(&expected).unwrap();
+        let got: Vec<&str> = back.grids.iter().map(|g| g.name.as_str()).collect();
+        assert_eq!(got, names);
+    }
+
     /// Writes of every length from 0 to 40 bytes, each followed by single bytes, past the
     /// first room, keep every byte.
     #[test]

@@ -352,10 +352,7 @@ pub(super) fn dark_grid_warning(
     if s.max != 0.0 || scene.lights.is_empty() {
         return None;
     }
-    let planar = matches!(
-        scene.grid_kinds.get(k),
-        None | Some(ReceiverKind::Planar)
-    );
+    let planar = matches!(scene.grid_kinds.get(k), None | Some(ReceiverKind::Planar));
     if !planar {
         // A cylindrical or other kind: its value does not follow edge1 × edge2, so no hint
         // about the normal (a light on a cylinder's axis gives 0 whichever way it faces).

@@ -196,7 +196,27 @@ pub(super) fn solver_warnings(
     if let Some(w) = convergence_warning(sol, quantity, tolerance) {
         out.push(w);
     }
+    if let Some(w) = balance_warning(sol) {
+        out.push(w);
+    }
     out
+}
+
+/// Largest excess of the absorbed flux over the emitted, as a share of the emitted, that
+/// passes without a warning: the patches' direct light is integrated within about 10⁻⁴.
+const BALANCE_SLACK: f64 = 1e-3;
+
+/// A warning when the reflecting sides absorb more than the lights emit by more than
+/// [`BALANCE_SLACK`]: the printed `lost_fraction` is then negative.
+fn balance_warning(sol: &crate::radiosity::Solution) -> Option<String> {
+    let excess = sol.absorbed_flux / sol.emitted_flux.max(1e-300) - 1.0;
+    (excess > BALANCE_SLACK).then(|| {
+        format!(
+            "interreflection: the reflecting surfaces absorb {:.2} % more flux than the lights emit (lost_fraction {:.2e}): the direct light on the patches nearest a light is integrated too coarsely; a smaller [calc] max_patch_area or moving the light away from the surface helps",
+            100.0 * excess,
+            sol.lost_fraction()
+        )
+    })
 }
 
 fn convergence_warning(

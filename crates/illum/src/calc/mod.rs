@@ -487,10 +487,11 @@ fn residual_fraction(sol: &crate::radiosity::Solution) -> f64 {
     sol.residual_flux / sol.emitted_flux.max(1e-300)
 }
 
-/// The share of the emitted flux that no reflecting side absorbs.
+/// The share of the emitted flux that no reflecting side absorbs, not clamped: a negative
+/// share (the sides absorbing more than the lights emit) is an error of the balance, and
+/// [`checks::solver_warnings`] warns of one beyond the undistributed share.
 fn lost_fraction(sol: &crate::radiosity::Solution) -> f64 {
-    let lost = sol.emitted_flux - sol.absorbed_flux - sol.residual_flux;
-    (lost / sol.emitted_flux.max(1e-300)).clamp(0.0, 1.0)
+    sol.lost_fraction()
 }
 
 /// The interreflection's summary.

@@ -265,8 +265,10 @@ pub struct Interreflection {
     /// Flux absorbed by the reflecting sides, lm (or W).
     pub absorbed_flux: f64,
     /// The share of `emitted_flux` that no reflecting side absorbs, (emitted − absorbed −
-    /// residual) / emitted, clamped to [0, 1]: it leaves through openings and open sides
-    /// or falls on black (non-reflecting) sides. Large for an open room.
+    /// residual) / emitted, not clamped: it leaves through openings and open sides or falls
+    /// on black (non-reflecting) sides. Large for an open room; negative only by the
+    /// quadrature error of the patches' direct light and the undistributed flux (a warning
+    /// names a larger deficit).
     #[serde(default)]
     pub lost_fraction: f64,
     /// Means over each reflecting side.

@@ -128,7 +128,53 @@ pub fn mesh(surfaces: &[ReflectingSurface], max_area: f64) -> Vec<Patch> {
     out
 }
 
-/// Direct illuminance at the Gauss points of each patch (with shadows).
+/// Most subdivision levels of a patch's direct-light rule near a point-like light: 4⁵
+/// sub-triangles.
+const MAX_DIRECT_LEVELS: u32 = 5;
+
+/// Largest ratio of a sub-triangle's longest edge to its least distance from a light: at
+/// 0.5 the 3-point rule integrates a point light's I cos θ / r² over a triangle within
+/// about 2 × 10⁻⁴ (the unit tests compare with the closed-form solid angle).
+const DIRECT_SIZE_PER_DISTANCE: f64 = 0.5;
+
+/// How many midpoint-subdivision levels the direct light of `p` needs: none, unless some
+/// light with a position lies in front of the patch closer than twice its size. The
+/// distance is a lower bound of the light's distance to the triangle: the larger of its
+/// distance to the patch's plane and its distance to the centroid less the farthest
+/// vertex's.
+fn direct_levels(lights: &[Arc<dyn Light>], p: &Patch) -> u32 {
+    let c = (p.v[0] + p.v[1] + p.v[2]) / 3.0;
+    let reach = p.v.iter().map(|v| (*v - c).length()).fold(0.0, f64::max);
+    let size = p.size();
+    let mut levels = 0;
+    for x in lights.iter().filter_map(|l| l.position()) {
+        let height = (x - c).dot(p.normal);
+        if height <= 0.0 {
+            continue; // behind the patch or in its plane: no light on it
+        }
+        let d = height.max((x - c).length() - reach);
+        let need = (size / (DIRECT_SIZE_PER_DISTANCE * d)).log2().ceil();
+        levels = levels.max(need.clamp(0.0, MAX_DIRECT_LEVELS as f64) as u32);
+    }
+    levels
+}
+
+/// The Gauss points of `p`'s triangle split `levels` times by midpoints (3 · 4ˡᵉᵛᵉˡˢ
+/// points of equal weight).
+fn sub_gauss_points(p: &Patch, levels: u32) -> Vec<DVec3> {
+    let mut tris = vec![*p];
+    for _ in 0..levels {
+        tris = tris.iter().flat_map(|t| t.split()).collect();
+    }
+    tris.iter().flat_map(|t| gauss_points(&t.v)).collect()
+}
+
+/// Direct illuminance at the Gauss points of each patch (with shadows). Near a point-like
+/// light (closer than twice a patch's size, [`direct_levels`]) the patch's mean is the
+/// 3-point rule on its triangle split into up to 4⁵ parts, and its three values are scaled
+/// to that mean (their spread, which drives refinement, kept in proportion): the flux the
+/// patches receive then matches the lights' to about 10⁻⁴, where the plain rule's is off
+/// by a few per cent for a light 0.1 m from a ceiling.
 pub(super) fn direct_at_patches(
     lights: &[Arc<dyn Light>],
     patches: &[Patch],
@@ -136,23 +182,45 @@ pub(super) fn direct_at_patches(
     sopt: &ShadowOptions,
     progress: &dyn Progress,
 ) -> Result<Vec<[f64; 3]>, Cancelled> {
-    let receivers: Vec<Receiver> = patches
-        .iter()
-        .flat_map(|p| {
-            gauss_points(&p.v).map(|q| Receiver {
-                position: q,
-                normal: p.normal,
-            })
-        })
-        .collect();
+    let levels: Vec<u32> = patches.iter().map(|p| direct_levels(lights, p)).collect();
+    let mut receivers: Vec<Receiver> = Vec::with_capacity(3 * patches.len());
+    for (p, &k) in patches.iter().zip(&levels) {
+        let mut points = gauss_points(&p.v).to_vec();
+        if k > 0 {
+            points.extend(sub_gauss_points(p, k));
+        }
+        receivers.extend(points.into_iter().map(|q| Receiver {
+            position: q,
+            normal: p.normal,
+        }));
+    }
     progress.add_work(receivers.len() as u64);
     let shaded: Vec<Shaded> = evaluate(Receivers::List(&receivers), progress, |p, n, o| {
         shadowed_row(lights, p, n, occ, sopt, o)
     })?;
-    Ok(shaded
-        .chunks_exact(3)
-        .map(|c| [c[0].value, c[1].value, c[2].value])
+    let mut values = shaded.iter().map(|s| s.value);
+    Ok(levels
+        .iter()
+        .map(|&k| {
+            let d: [f64; 3] = std::array::from_fn(|_| values.next().unwrap_or(0.0));
+            if k == 0 {
+                return d;
+            }
+            let n = 3usize << (2 * k);
+            let fine = values.by_ref().take(n).sum::<f64>() / n as f64;
+            scaled_to_mean(d, fine)
+        })
         .collect())
+}
+
+/// `d` scaled so that its mean is `mean` (all `mean` where `d`'s mean is not positive).
+fn scaled_to_mean(d: [f64; 3], mean: f64) -> [f64; 3] {
+    let coarse = (d[0] + d[1] + d[2]) / 3.0;
+    if coarse > 0.0 {
+        d.map(|x| x * (mean / coarse))
+    } else {
+        [mean; 3]
+    }
 }
 
 /// Meshes the surfaces (refusing more than [`MAX_PATCHES`]), then refines (up to four times,
@@ -235,4 +303,80 @@ pub(super) struct Refined {
     pub(super) direct: Vec<[f64; 3]>,
     /// Whether refinement stopped at [`MAX_PATCHES`].
     pub(super) limited: bool,
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::light::PointLight;
+    use crate::progress::Silent;
+
+    /// Solid angle of triangle `v` seen from `x` (Van Oosterom & Strackee, 1983).
+    fn solid_angle(x: DVec3, v: &[DVec3; 3]) -> f64 {
+        let [a, b, c] = v.map(|p| p - x);
+        let (la, lb, lc) = (a.length(), b.length(), c.length());
+        let num = a.dot(b.cross(c));
+        let den = la * lb * lc + a.dot(b) * lc + a.dot(c) * lb + b.dot(c) * la;
+        2.0 * num.atan2(den).abs()
+    }
+
+    /// The flux an isotropic point light sends onto a patch is I Ω: the patch's mean direct
+    /// illuminance × area matches it within 10⁻³ for the light at a tenth, a twentieth and
+    /// half of the patch's size, over a vertex, an edge, the middle and off the patch. The
+    /// plain 3-point rule is off by 5 % to 70 % there.
+    #[test]
+    fn a_patch_near_a_point_light_gets_its_exact_flux() {
+        let v = [DVec3::ZERO, DVec3::X, DVec3::Y];
+        let patch = Patch {
+            surface: 0,
+            face: 0,
+            side: Side::Front,
+            v,
+            normal: DVec3::Z,
+            area: 0.5,
+            rho: 0.5,
+        };
+        let occ = Occluders::new(Vec::new());
+        for (x, y) in [(0.0, 0.0), (0.5, 0.0), (0.3, 0.3), (-0.3, -0.3)] {
+            for h in [0.05, 0.1, 0.5] {
+                let light = PointLight {
+                    position: DVec3::new(x, y, h),
+                    intensity: 1000.0,
+                };
+                let lights: Vec<Arc<dyn Light>> = vec![Arc::new(light)];
+                let d = direct_at_patches(&lights, &[patch], &occ, &Default::default(), &Silent)
+                    .unwrap()[0];
+                let flux = patch.area * (d[0] + d[1] + d[2]) / 3.0;
+                let exact = 1000.0 * solid_angle(DVec3::new(x, y, h), &v);
+                assert!(
+                    (flux / exact - 1.0).abs() < 1e-3,
+                    "({x}, {y}, {h}): {flux} vs {exact}"
+                );
+            }
+        }
+    }
+
+    /// A light behind a patch or in its plane asks for no subdivision.
+    #[test]
+    fn a_light_behind_a_patch_needs_no_subdivision() {
+        let patch = Patch {
+            surface: 0,
+            face: 0,
+            side: Side::Front,
+            v: [DVec3::ZERO, DVec3::X, DVec3::Y],
+            normal: DVec3::Z,
+            area: 0.5,
+            rho: 0.5,
+        };
+        let at = |z: f64| -> Vec<Arc<dyn Light>> {
+            vec![Arc::new(PointLight {
+                position: DVec3::new(0.2, 0.2, z),
+                intensity: 1.0,
+            })]
+        };
+        assert_eq!(direct_levels(&at(0.0), &patch), 0);
+        assert_eq!(direct_levels(&at(-0.01), &patch), 0);
+        assert_eq!(direct_levels(&at(0.01), &patch), MAX_DIRECT_LEVELS);
+        assert_eq!(direct_levels(&at(10.0), &patch), 0);
+    }
 }

@@ -213,7 +213,8 @@ pub struct Solution {
     /// Flux not yet distributed at the end (Σⱼ Aⱼ ρⱼ |rⱼ|, r the residual of the balance),
     /// lm or W.
     pub residual_flux: f64,
-    /// The emitted flux the tolerance refers to, lm or W.
+    /// The lights' flux (the direct flux the patches receive where a light is distant), lm
+    /// or W. The tolerance refers to the larger of it and the flux the patches receive.
     pub emitted_flux: f64,
     /// Flux absorbed by the surfaces, Σ Aⱼ (1 − ρⱼ) Eⱼ (patches only), lm or W.
     pub absorbed_flux: f64,
@@ -228,6 +229,15 @@ pub struct Solution {
 }
 
 impl Solution {
+    /// The share of the emitted flux that no reflecting side absorbs, (emitted − absorbed
+    /// − residual) / emitted, not clamped: negative where the sides absorb more than the
+    /// lights emit (the patches' direct light integrated too high, or the undistributed
+    /// flux, whose sign is not known, counted in full).
+    pub fn lost_fraction(&self) -> f64 {
+        let lost = self.emitted_flux - self.absorbed_flux - self.residual_flux;
+        lost / self.emitted_flux.max(1e-300)
+    }
+
     /// Exitance of patch i (ρ E), lm/m² or W/m².
     pub fn exitance(&self, i: usize) -> f64 {
         self.patches[i].rho * self.total[i]

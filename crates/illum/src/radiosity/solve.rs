@@ -73,7 +73,7 @@ pub fn solve_with(
     let (rows, view) = form_factors(&patches, &runs, &faces, occ, progress)?;
     let w = column_weights(&patches, &rows, &view);
     let received: f64 = patches.iter().zip(&direct).map(|(p, d)| p.area * d).sum();
-    let emitted = emitted_flux.unwrap_or(received).max(received);
+    let emitted = emitted_flux.unwrap_or(received);
     let system = System {
         patches: &patches,
         rows: &rows,
@@ -81,7 +81,13 @@ pub fn solve_with(
         direct: &direct,
     };
     let coarse = Coarse::new(&system)?;
-    let it = iterate(&system, &coarse, opt.tolerance * emitted, opt, progress)?;
+    let it = iterate(
+        &system,
+        &coarse,
+        opt.tolerance * emitted.max(received),
+        opt,
+        progress,
+    )?;
     let absorbed = patches
         .iter()
         .zip(&it.total)

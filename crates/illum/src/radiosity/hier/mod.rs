@@ -183,14 +183,14 @@ pub(super) fn solve(
     let links = Links::new(links, tree.nodes.len());
     let (w, view) = weights(&tree, &patches, &links);
     let received: f64 = patches.iter().zip(&direct).map(|(p, d)| p.area * d).sum();
-    let emitted = emitted_flux.unwrap_or(received).max(received);
+    let emitted = emitted_flux.unwrap_or(received);
     let it = iterate(
         &tree,
         &patches,
         &links,
         &w,
         &direct,
-        opt.tolerance * emitted,
+        opt.tolerance * emitted.max(received),
         opt,
         progress,
     )?;

@@ -416,6 +416,12 @@ pub(super) fn ground_illuminance(
     n: DVec3,
     max_pieces: usize,
 ) -> Option<f64> {
+    if n.x == 0.0 && n.y == 0.0 && n.z > 0.0 {
+        // Facing straight up: no direction below the horizontal plane is above the
+        // receiver's horizon (the visible lower hemisphere is empty, every face of the
+        // mirrored cube edge-on or behind).
+        return Some(0.0);
+    }
     let vis = visible_ground(occ, p, n, max_pieces)?;
     // The pieces are mirror images: n·ω = n′·ω′ with n′, ω′ mirrored.
     let nm = DVec3::new(n.x, n.y, -n.z);
@@ -642,4 +648,30 @@ pub(crate) fn piece_meets_mirrored(
     let mut any = false;
     bvh.for_each_in(&super::pyramid(p, n, &base), |_, _| any = true);
     any
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::geometry::bvh::Triangle;
+
+    /// Facing straight up, `ground_illuminance`'s shortcut (0) is what the visible lower
+    /// hemisphere gives (no piece at all); tilted by 0.01 rad the receiver sees a wedge of
+    /// ground, so the shortcut is not taken for it.
+    #[test]
+    fn an_upward_receiver_sees_no_ground() {
+        let below = Triangle::new(
+            DVec3::new(-1.0, -1.0, -1.0),
+            DVec3::new(1.0, -1.0, -1.0),
+            DVec3::new(0.0, 1.0, -1.0),
+        );
+        let occ = Occluders::new(vec![below]);
+        let (p, up) = (DVec3::ZERO, DVec3::Z);
+        let vis = visible_ground(&occ, p, up, 100).expect("few pieces");
+        assert!(vis.pieces.is_empty(), "{} pieces", vis.pieces.len());
+        assert_eq!(ground_illuminance(&occ, 1000.0, p, up, 100), Some(0.0));
+        let tilted = DVec3::new(0.01, 0.0, 1.0).normalize();
+        let e = ground_illuminance(&occ, 1000.0, p, tilted, 100).expect("few pieces");
+        assert!(e > 0.0, "{e}");
+    }
 }

@@ -934,13 +934,109 @@ pub(super) enum Cover {
     Partly(Option<f64>),
 }
 
+/// The square circumscribing the sun's disk seen from a receiver: in the plane at unit
+/// distance along the sun's axis, side 2 tan α enlarged by 10⁻⁶, and how a triangle's
+/// shadow is cast into it ([`SunSquare::shadow`]).
+struct SunSquare {
+    /// The receiver, m.
+    p: DVec3,
+    /// The unit direction to the sun and two unit axes across it.
+    axis: DVec3,
+    u: DVec3,
+    v: DVec3,
+    /// Half the square's side (gnomonic units).
+    r: f64,
+    /// The square's corners (u, v), counter-clockwise.
+    square: Vec<P2>,
+    /// Twice-areas at or below this are slivers (gnomonic units²).
+    min_area: f64,
+    /// The occluders' ε, m.
+    eps: f64,
+}
+
+impl SunSquare {
+    fn new(occ: &Occluders, p: DVec3, axis: DVec3, half_rad: f64) -> SunSquare {
+        let u = axis.any_orthonormal_vector();
+        let v = axis.cross(u);
+        let r = half_rad.tan() * (1.0 + 1e-6);
+        SunSquare {
+            p,
+            axis,
+            u,
+            v,
+            r,
+            square: vec![[-r, -r], [r, -r], [r, r], [-r, r]],
+            min_area: 1e-14 * 8.0 * r * r,
+            eps: occ.eps,
+        }
+    }
+
+    /// The shadow of `t` in the square's plane, counter-clockwise: its part in front of the
+    /// receiver (beyond ε along the axis) and within the pyramid over twice the square,
+    /// projected; `None` when `t` is degenerate or edge-on from the receiver (its plane within
+    /// ε), or the shadow is empty or a sliver.
+    fn shadow(&self, t: &Triangle) -> Option<Vec<P2>> {
+        let p = self.p;
+        let tn = (t.b - t.a).cross(t.c - t.a);
+        let tl = tn.length();
+        if tl == 0.0 || (p - t.a).dot(tn).abs() <= self.eps * tl {
+            return None;
+        }
+        let h = |q: DVec3| (q - p).dot(self.axis);
+        let mut part = clip_loop(&t.vertices(), |q| h(q) - self.eps);
+        // Only the part within the pyramid over twice the square matters: clipped to it, the
+        // projection stays within 2 r of the axis (an occluder reaching behind p would
+        // otherwise project to ~1/ε and its edges lose the disk's precision).
+        for (w, sign) in [(self.u, 1.0), (self.u, -1.0), (self.v, 1.0), (self.v, -1.0)] {
+            part = clip_loop(&part, |q| 2.0 * self.r * h(q) - sign * (q - p).dot(w));
+        }
+        if part.len() < 3 {
+            return None;
+        }
+        let mut proj: Vec<P2> = part
+            .iter()
+            .map(|&q| {
+                let d = (q - p) / h(q);
+                [d.dot(self.u), d.dot(self.v)]
+            })
+            .collect();
+        let a = clip2d::twice_area(&proj);
+        if a.abs() <= self.min_area {
+            return None;
+        }
+        if a < 0.0 {
+            proj.reverse();
+        }
+        Some(proj)
+    }
+
+    /// Whether `t` meets the pyramid `planes` over the square and its shadow holds the whole
+    /// square ([`holds`]).
+    fn held_by(&self, planes: &[(DVec3, f64)], t: &Triangle) -> bool {
+        meets(planes, t)
+            && self
+                .shadow(t)
+                .is_some_and(|s| holds(&s, &self.square, self.min_area))
+    }
+}
+
+thread_local! {
+    /// The triangle whose shadow last held the sun's square in [`sun_cover`] on this thread,
+    /// with the [`Occluders::generation`] it belongs to: neighbouring receivers in a full
+    /// shadow are mostly held by the same one, tried first without a BVH query.
+    static LAST_HOLDER: std::cell::Cell<Option<(u64, Triangle)>> =
+        const { std::cell::Cell::new(None) };
+}
+
 /// Whether the receiver at `p` (normal `n`) sees the sun's disk (unit direction `axis`,
 /// angular radius `half_rad` < 90°) past the occluders: their shadows, projected from `p` onto
 /// the plane at unit distance along `axis`, cut out of the square circumscribing the disk
-/// there (side 2 tan α, enlarged by 10⁻⁶). Candidates are the triangles that meet the
-/// pyramid over that square (exact clipping, after the BVH's conservative box test). A
-/// shadow that holds the whole square ([`holds`]) hides the disk at once: the triangles after
-/// it are not projected, nothing is cut.
+/// there ([`SunSquare`]). Candidates are the triangles that meet the pyramid over that square
+/// (exact clipping, after the BVH's conservative box test). A shadow that holds the whole
+/// square ([`holds`]) hides the disk at once: the triangles after it are not projected,
+/// nothing is cut. The last triangle that held the square on this thread (an occluder of
+/// `occ`) is tried first: where it holds this one too, no BVH query is made (the same
+/// answer: the query would visit it and find it holding).
 pub(super) fn sun_cover(occ: &Occluders, p: DVec3, n: DVec3, axis: DVec3, half_rad: f64) -> Cover {
     if occ.bvh.is_empty() {
         return Cover::Clear;
@@ -951,72 +1047,48 @@ pub(super) fn sun_cover(occ: &Occluders, p: DVec3, n: DVec3, axis: DVec3, half_r
     let b = occ.bvh.bounds();
     // A base beyond every triangle: farther than the far corner of the bounds.
     let far = (b.min - p).abs().max((b.max - p).abs()).length() * 2.0 + 1.0;
-    let u = axis.any_orthonormal_vector();
-    let v = axis.cross(u);
-    let r = half_rad.tan() * (1.0 + 1e-6);
-    let square2: Vec<P2> = vec![[-r, -r], [r, -r], [r, r], [-r, r]];
-    let base: Vec<DVec3> = square2
+    let sq = SunSquare::new(occ, p, axis, half_rad);
+    let base: Vec<DVec3> = sq
+        .square
         .iter()
-        .map(|q| p + (axis + u * q[0] + v * q[1]) * far)
+        .map(|q| p + (axis + sq.u * q[0] + sq.v * q[1]) * far)
         .collect();
     let planes = pyramid(p, n, &base);
-    let min_area = 1e-14 * 8.0 * r * r;
-    let eps = occ.eps;
+    let last = LAST_HOLDER.get().filter(|(g, _)| *g == occ.generation);
+    if last.is_some_and(|(_, t)| sq.held_by(&planes, &t)) {
+        return Cover::Hidden;
+    }
     let mut shadows: Vec<Vec<P2>> = Vec::new();
-    let mut hidden = false;
+    let mut holder = None;
     occ.bvh.for_each_in(&planes, |_, t| {
-        if hidden || !meets(&planes, t) {
+        if holder.is_some() || !meets(&planes, t) {
             return;
         }
-        let tn = (t.b - t.a).cross(t.c - t.a);
-        let tl = tn.length();
-        if tl == 0.0 || (p - t.a).dot(tn).abs() <= eps * tl {
+        let Some(proj) = sq.shadow(t) else {
             return;
+        };
+        if holds(&proj, &sq.square, sq.min_area) {
+            holder = Some(*t);
         }
-        let h = |q: DVec3| (q - p).dot(axis);
-        let mut part = clip_loop(&t.vertices(), |q| h(q) - eps);
-        // Only the part within the pyramid over twice the square matters: clipped to it, the
-        // projection stays within 2 r of the axis (an occluder reaching behind p would
-        // otherwise project to ~1/ε and its edges lose the disk's precision).
-        for (w, sign) in [(u, 1.0), (u, -1.0), (v, 1.0), (v, -1.0)] {
-            part = clip_loop(&part, |q| 2.0 * r * h(q) - sign * (q - p).dot(w));
-        }
-        if part.len() < 3 {
-            return;
-        }
-        let mut proj: Vec<P2> = part
-            .iter()
-            .map(|&q| {
-                let d = (q - p) / h(q);
-                [d.dot(u), d.dot(v)]
-            })
-            .collect();
-        let a = clip2d::twice_area(&proj);
-        if a.abs() <= min_area {
-            return;
-        }
-        if a < 0.0 {
-            proj.reverse();
-        }
-        hidden = holds(&proj, &square2, min_area);
         shadows.push(proj);
     });
-    if hidden {
+    if let Some(t) = holder {
+        LAST_HOLDER.set(Some((occ.generation, t)));
         return Cover::Hidden;
     }
     if shadows.is_empty() {
         return Cover::Clear;
     }
-    match cut_separated(vec![square2.clone()], &shadows, min_area, 256) {
+    match cut_separated(vec![sq.square.clone()], &shadows, sq.min_area, 256) {
         Some(rest) if rest.is_empty() => Cover::Hidden,
         Some(rest) => {
-            let c = [n.dot(axis), n.dot(u), n.dot(v)];
+            let c = [n.dot(axis), n.dot(sq.u), n.dot(sq.v)];
             Cover::Partly(disk_fraction(
-                &square2,
+                &sq.square,
                 &rest,
                 half_rad.tan(),
                 c,
-                [axis.z, u.z, v.z],
+                [axis.z, sq.u.z, sq.v.z],
             ))
         }
         None => Cover::Partly(None),
@@ -1272,7 +1344,9 @@ mod tests {
     /// Over the floor of the hall with a skylight (the benchmark's, every 21st receiver),
     /// `sun_cover` hides the disk exactly where the cut of the square by the shadows of all
     /// the triangles leaves nothing (the cut it ran before the early exit; elsewhere its path
-    /// is unchanged), and both kinds occur.
+    /// is unchanged), both kinds occur, and the same with the last holder forgotten (a cold
+    /// start) as with it remembered, which holds most hidden receivers' squares (the path
+    /// without the BVH query is taken).
     #[test]
     fn sun_cover_hidden_as_cut() {
         let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
@@ -1282,50 +1356,41 @@ mod tests {
         let sun = scene.lights[0].light.as_sun().expect("a sun");
         let (axis, half) = (sun.to_sun(), sun.half_angle_deg().to_radians());
         let g = &scene.grids[0];
-        let (mut hidden, mut seen) = (0, 0);
+        let (mut hidden, mut seen, mut remembered) = (0, 0, 0);
         for j in (0..g.n2).step_by(7) {
             for i in (0..g.n1).step_by(3) {
                 let p = g.point(i, j);
-                let fast = sun_cover(&occ, p, g.normal(), axis, half) == Cover::Hidden;
+                let last = LAST_HOLDER.get();
+                remembered += usize::from(last.is_some_and(|(_, t)| {
+                    let sq = SunSquare::new(&occ, p, axis, half);
+                    sq.shadow(&t)
+                        .is_some_and(|s| holds(&s, &sq.square, sq.min_area))
+                }));
+                let warm = sun_cover(&occ, p, g.normal(), axis, half);
+                LAST_HOLDER.set(None);
+                let cold = sun_cover(&occ, p, g.normal(), axis, half);
+                assert_eq!(warm, cold, "at {p}");
+                let fast = cold == Cover::Hidden;
                 assert_eq!(fast, cut_hides(&occ, p, axis, half), "at {p}");
                 hidden += usize::from(fast);
                 seen += usize::from(!fast);
             }
         }
         assert!(hidden > 2000 && seen > 50, "{hidden} hidden, {seen} not");
+        assert!(
+            remembered > hidden / 2,
+            "{remembered} of {hidden} held by the last"
+        );
     }
 
-    /// Whether the shadows of all the occluders' triangles cut the whole square of
-    /// `sun_cover` out (its projection, without the early exit).
+    /// Whether the shadows of all the occluders' triangles ([`SunSquare::shadow`]) cut the
+    /// whole square of `sun_cover` out (without the early exit).
     fn cut_hides(occ: &Occluders, p: DVec3, axis: DVec3, half: f64) -> bool {
-        let u = axis.any_orthonormal_vector();
-        let v = axis.cross(u);
-        let r = half.tan() * (1.0 + 1e-6);
-        let square2: Vec<P2> = vec![[-r, -r], [r, -r], [r, r], [-r, r]];
-        let min_area = 1e-14 * 8.0 * r * r;
-        let h = |q: DVec3| (q - p).dot(axis);
+        let sq = SunSquare::new(occ, p, axis, half);
         let mut shadows = Vec::new();
-        occ.bvh.for_each_in(&[], |_, t| {
-            let mut part = clip_loop(&t.vertices(), |q| h(q) - occ.eps);
-            for (w, sign) in [(u, 1.0), (u, -1.0), (v, 1.0), (v, -1.0)] {
-                part = clip_loop(&part, |q| 2.0 * r * h(q) - sign * (q - p).dot(w));
-            }
-            let mut proj: Vec<P2> = part
-                .iter()
-                .map(|&q| {
-                    let d = (q - p) / h(q);
-                    [d.dot(u), d.dot(v)]
-                })
-                .collect();
-            let a = clip2d::twice_area(&proj);
-            if proj.len() >= 3 && a.abs() > min_area {
-                if a < 0.0 {
-                    proj.reverse();
-                }
-                shadows.push(proj);
-            }
-        });
-        let rest = cut_separated(vec![square2], &shadows, min_area, 256);
+        occ.bvh
+            .for_each_in(&[], |_, t| shadows.extend(sq.shadow(t)));
+        let rest = cut_separated(vec![sq.square.clone()], &shadows, sq.min_area, 256);
         rest.expect("few pieces").is_empty()
     }
 

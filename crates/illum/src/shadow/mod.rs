@@ -105,7 +105,14 @@ pub struct Occluders {
     forms: Vec<[u8; 2]>,
     /// Per triangle, (b − a) × (c − a) and its length (m²), for the edge-on test.
     normals: Vec<(DVec3, f64)>,
+    /// A number no other set of occluders built in this process has (clones share it: the
+    /// same triangles), so that a per-thread cache of one of its triangles
+    /// (`exact::sun_cover`'s last holder) is never taken for another set's.
+    generation: u64,
 }
+
+/// The next [`Occluders::generation`].
+static GENERATION: std::sync::atomic::AtomicU64 = std::sync::atomic::AtomicU64::new(0);
 
 /// The shadow-ray tolerance ε (m) for geometry within `b` (see the module's epsilon scheme).
 fn ray_epsilon(b: &Aabb) -> f64 {
@@ -152,6 +159,7 @@ impl Occluders {
             hinges,
             forms,
             normals,
+            generation: GENERATION.fetch_add(1, std::sync::atomic::Ordering::Relaxed),
         }
     }
 

@@ -305,3 +305,33 @@ fn a_point_inside_a_solid_is_reported() {
     let beside = calc(&with_point(4.5));
     assert!(!warned(&beside, "point 'p'"), "{:?}", beside.warnings);
 }
+
+#[test]
+fn a_grid_in_shadow_is_not_told_to_swap_its_edges() {
+    // A grid facing up at a high sun, wholly under an opaque roof: the zeros are a shadow.
+    // The sun's ground light would reach the grid facing down, which used to read as
+    // "faces away from the lights … swap edge1 and edge2".
+    let text = r#"
+[[light]]
+name = "sun"
+type = "sun"
+azimuth_deg = 180.0
+elevation_deg = 80.0
+illuminance_lx = 100000.0
+
+[[surface]]
+name = "roof"
+vertices = [[-5, -5, 3], [-5, 5, 3], [5, 5, 3], [5, -5, 3]]
+
+[[grid]]
+name = "floor"
+corner = [-1, -1, 0]
+edge1 = [2, 0, 0]
+edge2 = [0, 2, 0]
+points = [3, 3]
+"#;
+    let r = calc(text);
+    assert_eq!(r.grids[0].stats.max, 0.0);
+    assert!(warned(&r, "in shadow"), "{:?}", r.warnings);
+    assert!(!warned(&r, "swap edge1 and edge2"), "{:?}", r.warnings);
+}

@@ -11,7 +11,7 @@ use crate::geometry::bvh::{Bvh, Triangle};
 use crate::geometry::{Polygon, Side};
 use crate::illuminance::{CalcGrid, Receiver, ReceiverKind, Stats};
 use crate::light::{Light, LightOrigin};
-use crate::scene::{Requirement, Scene, SurfaceKind};
+use crate::scene::{Requirement, Scene, SceneLight, SurfaceKind};
 use crate::shadow::{Occluders, ShadowOptions};
 use crate::sun_sky::sky::SkyModel;
 use crate::units::format_number;
@@ -361,8 +361,8 @@ pub(super) fn hidden_light_warnings(scene: &Scene, occ: &Occluders) -> Vec<Strin
     out
 }
 
-/// A grid whose every value is 0: facing away from the lights (its normal edge1 × edge2
-/// points the wrong way) or unlit.
+/// A grid whose every value is 0: in shadow (lights face it, but occluders hide them),
+/// facing away from the lights (its normal edge1 × edge2 points the wrong way) or unlit.
 pub(super) fn dark_grid_warning(
     scene: &Scene,
     k: usize,
@@ -382,17 +382,18 @@ pub(super) fn dark_grid_warning(
         ));
     }
     let n = g.normal();
-    let back: f64 = (0..3)
-        .flat_map(|j| (0..3).map(move |i| (i as f64 / 2.0, j as f64 / 2.0)))
-        .map(|(a, b)| {
-            let q = g.corner + g.edge1 * a + g.edge2 * b;
-            scene
-                .lights
-                .iter()
-                .map(|l| l.light.illuminance(q, -n))
-                .sum::<f64>()
-        })
-        .sum();
+    // The lights' unshadowed illuminance at nine points of the grid, facing `normal`.
+    let unshadowed = |normal: DVec3| -> f64 {
+        (0..3)
+            .flat_map(|j| (0..3).map(move |i| (i as f64 / 2.0, j as f64 / 2.0)))
+            .map(|(a, b)| {
+                let q = g.corner + g.edge1 * a + g.edge2 * b;
+                let lit = |l: &SceneLight| l.light.illuminance(q, normal);
+                scene.lights.iter().map(lit).sum::<f64>()
+            })
+            .sum()
+    };
+    let (front, back) = (unshadowed(n), unshadowed(-n));
     let facing = format!(
         "its normal edge1 × edge2 = [{}, {}, {}]",
         format_number(n.x),
@@ -400,7 +401,9 @@ pub(super) fn dark_grid_warning(
         format_number(n.z)
     );
     let room_plane = matches!(scene.grid_floors.get(k), Some(Some(_)));
-    Some(if back > 0.0 && room_plane {
+    Some(if front > 0.0 {
+        format!("grid '{}': every value is 0 ({facing}): the lights that face it are hidden from all its points (in shadow)", g.name)
+    } else if back > 0.0 && room_plane {
         format!("grid '{}': every value is 0 ({facing}): no light reaches the room's work plane, though facing down it would be lit: the lights are outside the room or below the plane; check the lights' positions", g.name)
     } else if back > 0.0 {
         format!("grid '{}': every value is 0 because {facing} faces away from the lights (facing the other way it would be lit): swap edge1 and edge2", g.name)

@@ -2,13 +2,15 @@
 """The direct kernel's throughput against this CPU's measured f64 peak.
 
     python3 bench/peers/kernel_peak.py [--criterion] [--runs N] [--flops-per-eval F] [--out FILE.md]
+        [--illum-bin BIN]
 
 The peak is measured, not assumed: bench/peers/fma_peak.c (independent chains of fused
 multiply-adds on the widest vectors -march=native gives, one thread per core) is compiled
 with the system's C compiler and run; each thread's rate per second of its own CPU time is the
 per-core peak, times the cores the machine peak. The kernel is hall16 (16 goniometric
 luminaires over a 1000 x 1000 grid): by default `illum calc bench/scenes/hall16.toml` with the
-release binary (end to end, parsing and statistics included), as luminaire-point evaluations
+release binary ROOT/target/release/illum, or `--illum-bin BIN` (e.g. a baseline's, side by side;
+end to end, parsing and statistics included), as luminaire-point evaluations
 per CPU-second of the process (the best of --runs), which like the peak does not depend on
 what else the machine runs; --criterion reads criterion's wall-clock mean instead (`cargo
 bench -p illum --bench illuminance -- hall16`, all cores; meaningful on an idle machine only).
@@ -42,9 +44,8 @@ def measured_peak():
     return int(out[0]), int(out[1]), float(out[3]), float(out[2])
 
 
-def kernel_cpu_seconds(runs):
-    """The least CPU time (user + system, s) of `illum calc hall16.toml` over `runs` runs."""
-    exe = os.path.join(ROOT, "target", "release", "illum")
+def kernel_cpu_seconds(runs, exe):
+    """The least CPU time (user + system, s) of `exe calc hall16.toml` over `runs` runs."""
     scene = os.path.join(ROOT, "bench", "scenes", "hall16.toml")
     best = float("inf")
     for _ in range(runs):
@@ -94,6 +95,9 @@ def main():
     ap.add_argument("--runs", type=int, default=3)
     ap.add_argument("--flops-per-eval", type=float, default=100.0)
     ap.add_argument("--out")
+    ap.add_argument("--illum-bin", metavar="BIN",
+                    default=os.path.join(ROOT, "target", "release", "illum"),
+                    help="the illum binary to time (default: ROOT/target/release/illum)")
     a = ap.parse_args()
     threads, lanes, core_gflops, wall_gflops = measured_peak()
     cores = os.cpu_count() or 1
@@ -103,9 +107,9 @@ def main():
         evals = EVALS / seconds
         how = f"criterion hall16, wall-clock mean {seconds * 1e3:.1f} ms on {cores} cores"
     else:
-        cpu = kernel_cpu_seconds(a.runs)
+        cpu = kernel_cpu_seconds(a.runs, a.illum_bin)
         evals = EVALS / cpu * cores
-        how = (f"`illum calc bench/scenes/hall16.toml` end to end, {cpu:.3f} CPU-seconds"
+        how = (f"`{a.illum_bin} calc bench/scenes/hall16.toml` end to end, {cpu:.3f} CPU-seconds"
                f" (best of {a.runs}), scaled to {cores} cores")
     flops = evals * a.flops_per_eval
     frac = hall16_computed_fraction()

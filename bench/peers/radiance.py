@@ -5,13 +5,15 @@ bench/scenes/ (16 IES downlights; one convex and one non-convex luminous polygon
 shadow rays at the polygon's centre, which lies outside an L shape.
 
     python3 bench/peers/radiance.py [--n N] [--procs P] [--out FILE.md] [--suite direct --scenes hall16.toml]
+        [--illum-bin BIN]
 
 Needs: pyradiance (pip; its wheel ships rtrace, oconv, ies2rad), numpy, cargo. The scene is
 translated from illum's TOML: luminaires via ies2rad (metres, placed with xform), the polygon as
 a `light` material of radiance L / 179 (Radiance's white luminous efficacy, so lux = 179 x the
 irradiance it reports). `--n` reduces the grid to N x N for a quick run. Both programs run on
 `--procs` processes/threads (rtrace -n, RAYON_NUM_THREADS) and are timed end to end (start-up,
-reading the scene, computing, writing the values).
+reading the scene, computing, writing the values). `--illum-bin BIN` times that binary instead
+of building and timing ROOT/target/release/illum (a baseline, side by side).
 """
 import argparse
 import json
@@ -399,6 +401,9 @@ def main():
                     " (default: all)")
     ap.add_argument("--radiosity-all", action="store_true",
                     help="also the open-plan room in the radiosity suite (long)")
+    ap.add_argument("--illum-bin", metavar="BIN",
+                    help="the illum binary to time (e.g. a baseline's release build; default:"
+                    " build and time ROOT/target/release/illum)")
     a = ap.parse_args()
     global RUNS, RADIOSITY_ALL
     RUNS = a.runs
@@ -406,8 +411,11 @@ def main():
     bindir, lib = radiance_bin()
     os.environ["PATH"] = bindir + os.pathsep + os.environ["PATH"]
     os.environ["RAYPATH"] = "." + os.pathsep + lib
-    subprocess.run(["cargo", "build", "--release", "-q", "-p", "illum-cli"], cwd=ROOT, check=True)
-    exe = os.path.join(ROOT, "target", "release", "illum")
+    if a.illum_bin:
+        exe = os.path.abspath(a.illum_bin)
+    else:
+        subprocess.run(["cargo", "build", "--release", "-q", "-p", "illum-cli"], cwd=ROOT, check=True)
+        exe = os.path.join(ROOT, "target", "release", "illum")
     report = ""
     if a.suite in ("direct", "all"):
         report += direct_suite(a, exe)

@@ -270,24 +270,50 @@ impl LuminaireLight {
     }
 }
 
-/// [`LuminaireLight::far_geometry`] for the point path, compiled for the row kernel's
-/// instruction sets and picked at run time: its polynomials' fused multiply-adds are then
-/// the FMA instruction, as in the kernel, not a library call each (the same bits either way).
-#[rustversion::attr(
-    since(1.89),
-    multiversion(targets(
-        "x86_64+avx512f+avx512vl+avx512dq+avx2+fma",
-        "x86_64+avx2+fma",
-        "x86_64+avx",
-        "aarch64+neon"
-    ))
-)]
-#[rustversion::attr(
-    before(1.89),
-    multiversion(targets("x86_64+avx2+fma", "x86_64+avx", "aarch64+neon"))
-)]
-fn far_geometry_point(light: &LuminaireLight, r: DVec3, n: DVec3) -> (f64, f64, f64) {
-    light.far_geometry(r, n)
+/// Compiles each function given for the luminaire kernel's instruction sets, the version
+/// picked at run time (`multiversion`): AVX-512 (avx512f+vl+dq, with compilers from Rust
+/// 1.89, which made those target features stable), AVX2 with FMA, AVX, NEON, and the
+/// portable build. The row kernel and the point path are both written inside it, so they
+/// are compiled for the same instruction sets by construction (one list).
+macro_rules! kernel_targets {
+    ($($item:item)*) => {$(
+        #[rustversion::attr(
+            since(1.89),
+            multiversion(targets(
+                "x86_64+avx512f+avx512vl+avx512dq+avx2+fma",
+                "x86_64+avx2+fma",
+                "x86_64+avx",
+                "aarch64+neon"
+            ))
+        )]
+        #[rustversion::attr(
+            before(1.89),
+            multiversion(targets("x86_64+avx2+fma", "x86_64+avx", "aarch64+neon"))
+        )]
+        $item
+    )*};
+}
+
+kernel_targets! {
+    /// [`LuminaireLight::far_geometry`] for the point path, compiled for the row kernel's
+    /// instruction sets and picked at run time: its polynomials' fused multiply-adds are
+    /// then the FMA instruction, as in the kernel, not a library call each (the same bits
+    /// either way).
+    fn far_geometry_point(light: &LuminaireLight, r: DVec3, n: DVec3) -> (f64, f64, f64) {
+        light.far_geometry(r, n)
+    }
+
+    /// The far-field row kernel ([`far_field_row_body`]) in the versions of
+    /// `kernel_targets!`.
+    fn far_field_row(
+        light: &LuminaireLight,
+        cells: &CellTable,
+        points: &[DVec3],
+        n: DVec3,
+        out: &mut [f64],
+    ) {
+        far_field_row_body(light, cells, points, n, out)
+    }
 }
 
 /// Denominators of [`LuminaireLight::far_geometry`]'s angle reductions below this, 2⁻³⁰⁰,
@@ -429,35 +455,26 @@ impl LuminaireLight {
     }
 }
 
-/// The far-field row kernel, compiled for several instruction sets and picked at run time.
-/// Per block of [`BLOCK`] receivers: the receivers are transposed to structure-of-arrays
-/// form (relative to the photometric centre); the block is skipped when its bounding sphere
-/// lies outside the lit cone or behind the receivers (`block_unlit`); else the geometry and
-/// both angles are computed for all of them in one branch-free loop (`far_geometry`: one
-/// division, Estrin polynomials with fused multiply-adds; it vectorises); when the lit ones' angles lie in at most
+/// The far-field row kernel, compiled for several instruction sets and picked at run time
+/// ([`far_field_row`], `kernel_targets!`). Per block of [`BLOCK`] receivers: the receivers
+/// are transposed to structure-of-arrays form (relative to the photometric centre); the
+/// block is skipped when its bounding sphere lies outside the lit cone or behind the
+/// receivers (`block_unlit`); else the geometry and both angles are computed for all of them
+/// in one branch-free loop (`far_geometry`: one division, Estrin polynomials with fused
+/// multiply-adds; it vectorises); when the lit ones' angles lie in at most
 /// [`SPAN_GAMMA`](crate::distribution::SPAN_GAMMA) × [`SPAN_C`](crate::distribution::SPAN_C)
 /// cells (the previous block's, or found once), they are interpolated together branch free
 /// ([`CellSpan::intensities`]), else looked up one by one in the table ([`CellTable`]).
 /// Gives the same bits as `far_illuminance`, for every receiver: the instruction sets differ
 /// in vector width and instruction choice, not in the arithmetic (no operation is fused or
-/// approximated that the code does not write), so every version gives the same bits. With
-/// AVX-512 (compilers from Rust 1.89), 8 lanes per vector, 32 registers and mask registers
-/// for the selects: `illum calc` of hall16 took 23 % less CPU time than with AVX2 on the
-/// project's AMD EPYC (Zen 5).
-#[rustversion::attr(
-    since(1.89),
-    multiversion(targets(
-        "x86_64+avx512f+avx512vl+avx512dq+avx2+fma",
-        "x86_64+avx2+fma",
-        "x86_64+avx",
-        "aarch64+neon"
-    ))
-)]
-#[rustversion::attr(
-    before(1.89),
-    multiversion(targets("x86_64+avx2+fma", "x86_64+avx", "aarch64+neon"))
-)]
-fn far_field_row(
+/// approximated that the code does not write), so every version gives the same bits (the
+/// unit test `every_instruction_set_gives_the_same_bits` compares them). With AVX-512
+/// (compilers from Rust 1.89), 8 lanes per vector, 32 registers and mask registers for the
+/// selects: `illum calc` of hall16 took 23 % less CPU time than with AVX2 on the project's
+/// AMD EPYC (Zen 5). Always inlined, into each version of [`far_field_row`] and of the
+/// tests' single-version wrappers, so compiled for that version's instruction set.
+#[inline(always)]
+fn far_field_row_body(
     light: &LuminaireLight,
     cells: &CellTable,
     points: &[DVec3],
@@ -620,5 +637,140 @@ impl Light for LuminaireLight {
     point_emitter_methods!();
     fn size_m(&self) -> f64 {
         self.luminaire.shape.largest_m() / self.parts as f64
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use std::path::Path;
+
+    /// The row kernel compiled for AVX-512 alone (avx512f+vl+dq, as in `kernel_targets!`);
+    /// the portable build on a processor without it.
+    #[rustversion::since(1.89)]
+    #[cfg_attr(not(target_arch = "x86_64"), allow(dead_code))]
+    #[multiversion(targets("x86_64+avx512f+avx512vl+avx512dq+avx2+fma"))]
+    fn row_avx512(l: &LuminaireLight, c: &CellTable, p: &[DVec3], n: DVec3, o: &mut [f64]) {
+        far_field_row_body(l, c, p, n, o)
+    }
+
+    /// The row kernel compiled for AVX2 with FMA alone; the portable build without them.
+    #[cfg_attr(not(target_arch = "x86_64"), allow(dead_code))]
+    #[multiversion(targets("x86_64+avx2+fma"))]
+    fn row_avx2(l: &LuminaireLight, c: &CellTable, p: &[DVec3], n: DVec3, o: &mut [f64]) {
+        far_field_row_body(l, c, p, n, o)
+    }
+
+    /// The row kernel in the portable build (no target features beyond the default).
+    fn row_portable(l: &LuminaireLight, c: &CellTable, p: &[DVec3], n: DVec3, o: &mut [f64]) {
+        far_field_row_body(l, c, p, n, o)
+    }
+
+    type Row = fn(&LuminaireLight, &CellTable, &[DVec3], DVec3, &mut [f64]);
+
+    /// The versions this processor runs as compiled, by name: the portable one always, the
+    /// others where the processor has their instruction sets (elsewhere they would be the
+    /// portable build again).
+    fn versions() -> Vec<(&'static str, Row)> {
+        let mut v: Vec<(&'static str, Row)> = vec![("portable", row_portable)];
+        #[cfg(target_arch = "x86_64")]
+        {
+            if is_x86_feature_detected!("avx2") && is_x86_feature_detected!("fma") {
+                v.push(("avx2+fma", row_avx2));
+            }
+            push_avx512(&mut v);
+        }
+        v
+    }
+
+    #[rustversion::since(1.89)]
+    #[cfg(target_arch = "x86_64")]
+    fn push_avx512(v: &mut Vec<(&'static str, Row)>) {
+        if is_x86_feature_detected!("avx512f")
+            && is_x86_feature_detected!("avx512vl")
+            && is_x86_feature_detected!("avx512dq")
+        {
+            v.push(("avx512f+vl+dq", row_avx512));
+        }
+    }
+
+    #[rustversion::before(1.89)]
+    #[cfg(target_arch = "x86_64")]
+    fn push_avx512(_: &mut Vec<(&'static str, Row)>) {}
+
+    /// Rows of receivers: long ones crossing the lit cone's edge (culled blocks, shared cell
+    /// spans, lookups one by one under the luminaire where C turns fast) and short ones (a
+    /// partial last block), on planes facing up, tilted and down.
+    fn rows() -> Vec<(Vec<DVec3>, DVec3)> {
+        let mut out = Vec::new();
+        let normals = [
+            DVec3::Z,
+            DVec3::new(0.3, -0.2, 1.0).normalize(),
+            DVec3::NEG_Z,
+        ];
+        for (k, n) in normals.into_iter().enumerate() {
+            for (j, len) in [1000usize, 37, 5, 64].into_iter().enumerate() {
+                let y = -3.0 + 0.71 * j as f64 + 0.013 * k as f64;
+                let start = DVec3::new(-11.0, y, -2.5 + 0.9 * k as f64);
+                let step = DVec3::new(0.0231, 0.0017, 0.0003);
+                out.push(((0..len).map(|i| start + step * i as f64).collect(), n));
+            }
+        }
+        out
+    }
+
+    /// Every version of the row kernel this processor can run gives the same bits as the
+    /// portable one and as the dispatched `far_field_row`, on upright and tilted
+    /// luminaires of three symmetries; it prints which versions ran.
+    #[test]
+    fn every_instruction_set_gives_the_same_bits() {
+        let root = Path::new(env!("CARGO_MANIFEST_DIR"));
+        let files = [
+            "../../examples/downlight.ies",
+            "tests/fixtures/quadrant.ies",
+            "tests/fixtures/isym3.ldt",
+        ];
+        let versions = versions();
+        let names: Vec<&str> = versions.iter().map(|v| v.0).collect();
+        eprintln!("row kernel versions compared: {names:?}");
+        let (mut lit, mut compared) = (0usize, 0usize);
+        for file in files {
+            let lum = Arc::new(Luminaire::read(&root.join(file)).unwrap());
+            let aims = [
+                (DVec3::NEG_Z, DVec3::X),
+                (DVec3::new(0.4, 0.1, -1.0), DVec3::Y),
+            ];
+            for (aim, c0) in aims {
+                let light =
+                    LuminaireLight::new(lum.clone(), DVec3::new(0.2, -0.4, 2.0), aim, c0, 0.9, 1);
+                let cells = &light.kernel.as_ref().expect("type C").cells;
+                for (pts, n) in rows() {
+                    let run = |f: Row| {
+                        let mut o: Vec<f64> = (0..pts.len()).map(|i| 0.25 * i as f64).collect();
+                        f(&light, cells, &pts, n, &mut o);
+                        o.iter().map(|v| v.to_bits()).collect::<Vec<u64>>()
+                    };
+                    let reference = run(row_portable);
+                    assert_eq!(
+                        run(far_field_row),
+                        reference,
+                        "{file} dispatched, aim {aim}"
+                    );
+                    for (name, f) in &versions {
+                        assert_eq!(run(*f), reference, "{file} {name}, aim {aim}");
+                    }
+                    let start: Vec<u64> = (0..pts.len())
+                        .map(|i| (0.25 * i as f64).to_bits())
+                        .collect();
+                    lit += reference.iter().zip(&start).filter(|(a, b)| a != b).count();
+                    compared += pts.len();
+                }
+            }
+        }
+        // Lit receivers and unlit ones (left as they were) were both compared.
+        assert!(
+            lit > 5_000 && compared - lit > 1_000,
+            "lit {lit} of {compared}"
+        );
     }
 }

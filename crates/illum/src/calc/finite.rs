@@ -136,12 +136,18 @@ impl Walker {
         }
     }
 
-    /// Walks `value` one step down (`step`), the step kept when the walk stops there.
-    fn down<T: Serialize + ?Sized>(&mut self, step: Step, value: &T) -> Result<(), Stop> {
-        self.path.push(step);
-        value.serialize(&mut *self)?;
-        self.path.pop();
-        Ok(())
+    /// Walks `value` one step down (the step `step` makes), the step put in front of the
+    /// path when the walk stops there: the path is built on the way back up, so a walk that
+    /// finds nothing makes no step (a grid's million values cost a check each, not a step
+    /// pushed and popped each).
+    fn down<T: Serialize + ?Sized>(
+        &mut self,
+        step: impl FnOnce() -> Step,
+        value: &T,
+    ) -> Result<(), Stop> {
+        value.serialize(&mut *self).inspect_err(|_| {
+            self.path.insert(0, step());
+        })
     }
 }
 
@@ -163,7 +169,8 @@ impl<'a> Compound<'a> {
 
     fn element<T: Serialize + ?Sized>(&mut self, value: &T) -> Result<(), Stop> {
         self.next += 1;
-        self.w.down(Step::Index(self.next - 1), value)
+        let k = self.next - 1;
+        self.w.down(|| Step::Index(k), value)
     }
 }
 
@@ -258,7 +265,7 @@ impl<'a> ser::Serializer for &'a mut Walker {
         variant: &'static str,
         value: &T,
     ) -> Result<(), Stop> {
-        self.down(Step::Field(variant.to_string()), value)
+        self.down(|| Step::Field(variant.to_string()), value)
     }
     fn serialize_seq(self, _: Option<usize>) -> Result<Compound<'a>, Stop> {
         Ok(Compound::new(self))
@@ -327,7 +334,7 @@ impl ser::SerializeMap for Compound<'_> {
     }
     fn serialize_value<T: Serialize + ?Sized>(&mut self, value: &T) -> Result<(), Stop> {
         let key = self.key.take().unwrap_or_default();
-        self.w.down(Step::Field(key), value)
+        self.w.down(|| Step::Field(key), value)
     }
     fn end(self) -> Result<(), Stop> {
         Ok(())
@@ -345,7 +352,7 @@ macro_rules! fields {
                 key: &'static str,
                 value: &T,
             ) -> Result<(), Stop> {
-                self.w.down(Step::Field(key.to_string()), value)
+                self.w.down(|| Step::Field(key.to_string()), value)
             }
             fn end(self) -> Result<(), Stop> {
                 Ok(())

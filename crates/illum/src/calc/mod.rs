@@ -215,7 +215,13 @@ pub fn run_prepared(
         if let Some(w) = checks::sparse_floor_warning(scene, k, g, &off_floor) {
             warn(w);
         }
-        let mask = either(&inside, &off_floor);
+        // Nothing excluded (most grids): no mask, whose making and reading were two passes
+        // over a million flags for a fine grid.
+        let mask = if in_solids > 0 || off_floor.contains(&true) {
+            either(&inside, &off_floor)
+        } else {
+            Vec::new()
+        };
         let excluded_points: Vec<usize> = (0..mask.len()).filter(|&i| mask[i]).collect();
         let excluded = excluded_points.len();
         // Nothing excluded: the statistics of the values themselves (no copy).

@@ -133,6 +133,10 @@ where
             if progress.cancelled() {
                 return;
             }
+            // Written before `eval` adds to it: the zeroed pages of a large `out` are then
+            // each faulted in once, by a write, on the thread that uses them, rather than
+            // mapped by a read and copied on the first write (two faults a page).
+            o.fill(T::default());
             eval(&receivers.positions(run), run.normal, o);
             progress.tick(run.len as u64);
         });

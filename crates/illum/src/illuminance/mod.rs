@@ -111,9 +111,15 @@ impl Stats {
                 ud: 0.0,
             };
         }
-        let min = values.iter().copied().fold(f64::INFINITY, f64::min);
-        let max = values.iter().copied().fold(f64::NEG_INFINITY, f64::max);
-        let mean = values.iter().sum::<f64>() / values.len() as f64;
+        // One pass (a fine grid's values are megabytes): the same folds, in the same order,
+        // as three passes would make, so the same bits.
+        let (mut min, mut max, mut sum) = (f64::INFINITY, f64::NEG_INFINITY, -0.0);
+        for &v in values {
+            min = min.min(v);
+            max = max.max(v);
+            sum += v;
+        }
+        let mean = sum / values.len() as f64;
         Stats {
             min,
             max,

@@ -630,13 +630,14 @@ pub fn write_file(path: &Path, bytes: &[u8], force: bool, inputs: &[&Path]) -> C
 
 /// [`write_file`] with the bytes written by `fill` into a large buffered writer on the
 /// temporary, so that a large document (a fine grid's JSON) is not first built in memory;
-/// then its data synced, and renamed over `path` as [`write_file`] does.
+/// its writeback started as it is written ([`WriteBack`]); then its data synced, and
+/// renamed over `path` as [`write_file`] does.
 pub fn write_file_with<F>(path: &Path, force: bool, inputs: &[&Path], fill: F) -> CliResult
 where
-    F: Fn(&mut BufWriter<&mut File>) -> io::Result<()>,
+    F: Fn(&mut BufWriter<WriteBack<'_>>) -> io::Result<()>,
 {
     let write = move |f: &mut File, _: &[u8]| -> io::Result<()> {
-        let mut w = BufWriter::with_capacity(1 << 20, &mut *f);
+        let mut w = BufWriter::with_capacity(1 << 20, WriteBack::new(&mut *f));
         fill(&mut w)?;
         w.flush()?;
         drop(w);
@@ -648,6 +649,62 @@ where
     let tmp = stage(path, &[], force, inputs, &write)?;
     test_hold(&tmp.path);
     commit(tmp, path)
+}
+
+/// Bytes written to a [`WriteBack`] after which their writeback to the disk is started.
+const WRITEBACK_CHUNK: u64 = 4 << 20;
+
+/// A file being written whose data is handed to the disk as it comes: every
+/// [`WRITEBACK_CHUNK`] bytes, the writeback of those just written is started without
+/// waiting for it (on Linux, `posix_fadvise` `DONTNEED` of the range, which starts the
+/// writeback of its dirty pages and keeps them cached until they are written), so that the
+/// sync before the rename waits for the last few megabytes, not for the whole file (an 18 MB
+/// document: its disk writes overlap the formatting of the rest). Only advice: where it is
+/// refused, or on other systems, it is a plain file, and the sync still writes everything.
+pub struct WriteBack<'a> {
+    file: &'a mut File,
+    /// Bytes written so far.
+    written: u64,
+    /// Bytes whose writeback has been started.
+    started: u64,
+}
+
+impl<'a> WriteBack<'a> {
+    /// `file`, from its start (a file just created).
+    pub fn new(file: &'a mut File) -> WriteBack<'a> {
+        WriteBack {
+            file,
+            written: 0,
+            started: 0,
+        }
+    }
+
+    /// Starts the writeback of the bytes written since the last start.
+    fn start_writeback(&mut self) {
+        #[cfg(any(target_os = "linux", target_os = "android"))]
+        {
+            let len = std::num::NonZeroU64::new(self.written - self.started);
+            // Advice only: the sync before the rename writes what it leaves.
+            let _ =
+                rustix::fs::fadvise(&*self.file, self.started, len, rustix::fs::Advice::DontNeed);
+        }
+        self.started = self.written;
+    }
+}
+
+impl Write for WriteBack<'_> {
+    fn write(&mut self, buf: &[u8]) -> io::Result<usize> {
+        let n = self.file.write(buf)?;
+        self.written += n as u64;
+        if self.written - self.started >= WRITEBACK_CHUNK {
+            self.start_writeback();
+        }
+        Ok(n)
+    }
+
+    fn flush(&mut self) -> io::Result<()> {
+        self.file.flush()
+    }
 }
 
 /// How a staged file's bytes are written: the real writer, or a failing one in tests.
@@ -941,6 +998,40 @@ mod tests {
         let _ = fs::remove_dir_all(&d);
         fs::create_dir_all(&d).unwrap();
         d
+    }
+
+    /// A file written through `write_file_with` in writes of every size, past several
+    /// writeback chunks (started as it goes), holds every byte in order and replaces the
+    /// previous file.
+    #[test]
+    fn a_file_written_with_its_writeback_started_holds_every_byte() {
+        let d = tmpdir("writeback");
+        let path = d.join("doc.json");
+        fs::write(&path, b"old").unwrap();
+        let total = 2 * WRITEBACK_CHUNK as usize + 12_345;
+        let expected: Vec<u8> = (0..total).map(|i| (i * 7 + i / 4099) as u8).collect();
+        write_file_with(&path, true, &[], |w| {
+            // Pieces of 1 byte to 3 MB, some through the buffer and some past it.
+            let (mut at, mut size) = (0, 1);
+            while at < total {
+                let end = (at + size).min(total);
+                if size % 2 == 0 {
+                    w.flush()?;
+                    w.get_mut().write_all(&expected[at..end])?;
+                } else {
+                    w.write_all(&expected[at..end])?;
+                }
+                at = end;
+                size = size * 5 + 1;
+            }
+            Ok(())
+        })
+        .unwrap();
+        assert!(
+            fs::read(&path).unwrap() == expected,
+            "the file's bytes differ"
+        );
+        let _ = fs::remove_dir_all(&d);
     }
 
     #[test]

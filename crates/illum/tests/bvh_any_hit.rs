@@ -6,7 +6,7 @@
 //! surface with the shadow engine's offsets, and rays to infinity.
 
 use glam::DVec3;
-use illum::geometry::bvh::{Bvh, Triangle};
+use illum::geometry::bvh::{Bvh, Triangle, NO_HINT};
 use proptest::prelude::*;
 
 /// A small deterministic generator.
@@ -238,6 +238,36 @@ proptest! {
         }
         // Both answers occur (the test can fail either way).
         prop_assert!(blocked > 0 && blocked < 400, "{} of 400 blocked", blocked);
+    }
+
+    /// The hinted traversal (the annual engine's sun rays) answers as brute force whatever
+    /// the hint: none, the blocker the last ray left (the way the engine uses it), a random
+    /// triangle, an index past the end; and a hit leaves in the hint a triangle that the
+    /// ray crosses, so that the hint is used (the next identical ray is answered by it).
+    #[test]
+    fn hinted_traversal_answers_as_brute_force_whatever_the_hint(seed in any::<u64>()) {
+        let mut g = Lcg(seed);
+        let tris = scene(&mut g);
+        let bvh = Bvh::new(tris.clone());
+        let mut last = NO_HINT;
+        let mut from_hint = 0;
+        for _ in 0..400 {
+            let (o, d, t0, t1) = ray(&mut g, &tris);
+            let brute = bvh.any_hit_brute_force(o, d, t0, t1);
+            let mut hints = [NO_HINT, last, g.below(tris.len()) as u32, tris.len() as u32 + 3];
+            for h in &mut hints {
+                prop_assert_eq!(bvh.any_hit_hinted(o, d, t0, t1, h), brute, "o {:?} d {:?}", o, d);
+            }
+            if brute {
+                let mut again = hints[0];
+                prop_assert_ne!(again, NO_HINT, "a hit names its blocker");
+                prop_assert!(bvh.any_hit_hinted(o, d, t0, t1, &mut again));
+                prop_assert_eq!(again, hints[0], "the named blocker answers the same ray");
+                from_hint += 1;
+            }
+            last = hints[1];
+        }
+        prop_assert!(from_hint > 0);
     }
 }
 

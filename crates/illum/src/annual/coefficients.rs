@@ -173,20 +173,23 @@ fn sky_and_ground_of(
 }
 
 /// The direct illuminance on a receiver from a point-like sun of unit normal illuminance
-/// at each node direction of `grid` (cos θ × the transmittance of its ray).
+/// at each direction of `dirs` (cos θ × the transmittance of its ray); `hints`, one per
+/// direction, the blockers of earlier rays along them (nearby points: the same values,
+/// fewer traversals, [`Occluders::visibility_towards_hinted`]).
 pub(super) fn sun_nodes(
     occ: Option<&Occluders>,
     dirs: &[DVec3],
     p: DVec3,
     n: DVec3,
     out: &mut [f64],
+    hints: &mut [u32],
 ) {
-    for (o, &w) in out.iter_mut().zip(dirs) {
+    for ((o, &w), hint) in out.iter_mut().zip(dirs).zip(hints) {
         let c = n.dot(w);
         *o = if c <= 0.0 || w.z <= 0.0 {
             0.0
         } else {
-            c * occ.map_or(1.0, |occ| occ.visibility_towards(p, n, w))
+            c * occ.map_or(1.0, |occ| occ.visibility_towards_hinted(p, n, w, hint))
         };
     }
 }
@@ -273,33 +276,35 @@ pub(super) struct RulePoints {
 /// at every point of the patch of vertices `v` (normal `n`, centroid `c`, the exact cut's
 /// view `exact` there, sr): the two agree at the centroid (no opening without glass is
 /// seen, no pane is partly hidden there), and no occluder may stand between a point of the
-/// patch and a pane in front of it, or beyond that pane ([`super::view_hull`]).
+/// patch and a pane in front of it, or beyond that pane ([`super::view_hull`]). `Some(the
+/// closed-form view at the centroid, sr)` where it is.
 fn panes_tell(
     occ: &Occluders,
     panes: &crate::glazing::Panes,
     v: &[DVec3; 3],
     n: DVec3,
     exact: f64,
-) -> bool {
+) -> Option<f64> {
     let c = patch_points(v, 1)[0];
     let closed = panes_total(panes, c, n);
     if (closed - exact).abs() > SAME_VIEW * closed.max(exact) + VIEW_FLOOR_SR {
-        return false;
+        return None;
     }
     let tol = 1e-9 * (v[1] - v[0]).length().max((v[2] - v[0]).length());
     let in_front =
         |t: &crate::geometry::bvh::Triangle| t.vertices().iter().any(|&w| n.dot(w - c) > tol);
-    !panes
+    let hidden = panes
         .triangles()
         .iter()
         .filter(|t| in_front(t))
-        .any(|t| super::view_hull::may_hide_pane(occ, v, t))
+        .any(|t| super::view_hull::may_hide_pane(occ, v, t));
+    (!hidden).then_some(closed)
 }
 
 /// Whether the panes' closed-form view at the centroid of the patch of vertices `v`
-/// (normal `n`) and the Gauss points' mean [`differ`].
-fn panes_vary(panes: &crate::glazing::Panes, v: &[DVec3; 3], n: DVec3) -> bool {
-    let c = panes_total(panes, patch_points(v, 1)[0], n);
+/// (normal `n`), `c` (sr, as [`panes_tell`] gives it), and the Gauss points' mean
+/// [`differ`].
+fn panes_vary(panes: &crate::glazing::Panes, v: &[DVec3; 3], n: DVec3, c: f64) -> bool {
     let mean: f64 = patch_points(v, 3)
         .iter()
         .map(|&x| panes_total(panes, x, n) / 3.0)
@@ -341,9 +346,12 @@ fn adaptive_points(occ: &Occluders, v: &[DVec3; 3], n: DVec3, max_pieces: usize)
         };
     };
     let view = cut_view(&cut, n);
-    let gauss = match occ.panes() {
-        Some(g) if panes_tell(occ, g, v, n, view) => panes_vary(g, v, n).then(Vec::new),
-        _ => varies_over(occ, v, n, view, max_pieces),
+    let told = occ
+        .panes()
+        .and_then(|g| Some((g, panes_tell(occ, g, v, n, view)?)));
+    let gauss = match told {
+        Some((g, closed)) => panes_vary(g, v, n, closed).then(Vec::new),
+        None => varies_over(occ, v, n, view, max_pieces),
     };
     match gauss {
         Some(cuts) => RulePoints {
@@ -409,17 +417,27 @@ pub(super) fn patch_direct(
         row[..=ki].iter_mut().for_each(|r| *r *= w);
     }
     let mut at_point = vec![0.0; sun.len()];
+    // The blockers of the last patch this thread did (a neighbour, mostly) as hints.
+    let mut hints = SUN_HINTS.take();
+    hints.resize(sun.len(), crate::geometry::bvh::NO_HINT);
     for &x in &at.sun {
-        sun_nodes(occ, sun, x, n, &mut at_point);
+        sun_nodes(occ, sun, x, n, &mut at_point, &mut hints);
         for (o, s) in sun_row.iter_mut().zip(&at_point) {
             *o += s;
         }
     }
+    SUN_HINTS.set(hints);
     if at.sun.len() > 1 {
         let w = 1.0 / at.sun.len() as f64;
         sun_row.iter_mut().for_each(|r| *r *= w);
     }
     Ok(())
+}
+
+thread_local! {
+    /// Per sun node, the occluder that last blocked its ray from a patch on this thread
+    /// ([`sun_nodes`]' hints): speed only, never a value.
+    static SUN_HINTS: std::cell::Cell<Vec<u32>> = const { std::cell::Cell::new(Vec::new()) };
 }
 
 /// The direct daylight coefficients of one receiver (see [`super::sky_grid`]).
@@ -737,6 +755,52 @@ mod tests {
         }
         let wall = panes_view(panes, DVec3::new(3.8, 0.0, 0.4), DVec3::Y);
         assert_eq!(wall, (0.0, 0.0));
+    }
+
+    /// The sun nodes' direct light with hints (none, the last point's blockers, every
+    /// triangle index in turn, indices past the end) has the bits of the unhinted rays, in
+    /// [`glazed_room`] from points on the floor, the walls and the ceiling, near the window
+    /// and far from it; and some rays pass the window (the values are not all zero).
+    #[test]
+    fn hinted_sun_rays_have_the_bits_of_plain_ones() {
+        let occ = glazed_room();
+        let sun = SunNodes::band(SkyGrid::new(10), 39.74);
+        let points = [
+            (DVec3::new(2.0, 0.4, 0.0), DVec3::Z),
+            (DVec3::new(1.1, 4.5, 0.0), DVec3::Z),
+            (DVec3::new(0.0, 2.0, 1.2), DVec3::X),
+            (DVec3::new(2.5, 6.0, 0.7), -DVec3::Y),
+            (DVec3::new(3.0, 1.0, 3.0), -DVec3::Z),
+        ];
+        let plain = |p: DVec3, n: DVec3| -> Vec<f64> {
+            sun.dirs
+                .iter()
+                .map(|&w| {
+                    let c = n.dot(w);
+                    if c <= 0.0 || w.z <= 0.0 {
+                        0.0
+                    } else {
+                        c * occ.visibility_towards(p, n, w)
+                    }
+                })
+                .collect()
+        };
+        let k = sun.len();
+        let mut last = vec![crate::geometry::bvh::NO_HINT; k];
+        let mut lit = 0;
+        for (p, n) in points {
+            let want = plain(p, n);
+            lit += want.iter().filter(|&&v| v > 0.0).count();
+            let tris = occ.bvh().len() as u32;
+            let fixed = (0..tris + 2).map(|t| vec![t; k]);
+            for mut hints in [last.clone()].into_iter().chain(fixed) {
+                let mut out = vec![f64::NAN; k];
+                sun_nodes(Some(&occ), &sun.dirs, p, n, &mut out, &mut hints);
+                assert_eq!(out, want, "{p}");
+            }
+            sun_nodes(Some(&occ), &sun.dirs, p, n, &mut vec![0.0; k], &mut last);
+        }
+        assert!(lit > 0);
     }
 
     /// The adaptive rule on a floor patch by the window of [`glazed_room`] (y 0.05 … 0.9 m):

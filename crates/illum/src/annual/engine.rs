@@ -5,6 +5,7 @@ use super::coefficients::{patch_direct, rule_points, sky_and_ground, Fragmented,
 use super::hours::{hours, Hour, Layout, LitHour, RowPlan};
 use super::options::{AnnualOptions, PatchPoints};
 use super::product::{Block, HourGroups, Union};
+use crate::geometry::bvh::NO_HINT;
 use crate::illuminance::Receiver;
 use crate::progress::{Cancelled, Progress};
 use crate::radiosity::{RadiosityError, Transfer};
@@ -625,15 +626,17 @@ impl AnnualPrepared {
         for (b, block) in run.blocks.iter().enumerate() {
             let dots = &mut dots[..block.rows()];
             let mut mine: Vec<_> = rest.by_ref().take(block.rows()).collect();
+            let mut hints = [NO_HINT; BLOCK];
             for (i, (h, (row, live))) in hours.iter().zip(&rows).enumerate() {
                 block.select(live, &mut groups);
                 block.dots(row, &groups, dots);
                 let at = h.record - r0;
-                for (s, (d, (t, sun))) in dots.iter().zip(mine.iter_mut()).enumerate() {
+                let each = dots.iter().zip(mine.iter_mut()).zip(&mut hints);
+                for (s, ((d, (t, sun)), hint)) in each.enumerate() {
                     let s = b * BLOCK + s;
                     let direct = match &run.kept[s] {
                         Some(row) => row[first + i],
-                        None => self.sun_at(h, &run.sensors[s]),
+                        None => self.sun_at(h, &run.sensors[s], hint),
                     };
                     t[at] = (d + direct) as f32;
                     sun[at] = direct as f32;
@@ -645,22 +648,22 @@ impl AnnualPrepared {
     /// The direct sun of the lit hour `h` on a receiver ([`AnnualPrepared::sun_direct`]; 0
     /// in an hour without sun): what [`AnnualPrepared::illuminance`] and
     /// [`AnnualPrepared::direct_sun_counts`] both take.
-    fn sun_at(&self, h: &LitHour, r: &Receiver) -> f64 {
-        h.sun.as_ref().map_or(0.0, |x| self.sun_direct(x, r))
+    fn sun_at(&self, h: &LitHour, r: &Receiver, hint: &mut u32) -> f64 {
+        h.sun.as_ref().map_or(0.0, |x| self.sun_direct(x, r, hint))
     }
 
     /// The direct sun on a receiver: the disk's illuminance (clipped by the receiver's
     /// horizon) times the visibility of its centre by one exact shadow ray through the BVH
     /// (glazing's τ(θ) included); penumbrae, 2 d tan α wide (9.3 mm per metre of distance d
     /// from the occluding edge), are not resolved.
-    fn sun_direct(&self, sun: &crate::light::SunLight, r: &Receiver) -> f64 {
+    fn sun_direct(&self, sun: &crate::light::SunLight, r: &Receiver, hint: &mut u32) -> f64 {
         use crate::light::Light;
         let free = sun.illuminance(r.position, r.normal);
         if free <= 0.0 {
             return 0.0;
         }
         match &self.occ {
-            Some(o) => free * o.visibility_towards(r.position, r.normal, sun.to_sun()),
+            Some(o) => free * o.visibility_towards_hinted(r.position, r.normal, sun.to_sun(), hint),
             None => free,
         }
     }
@@ -692,6 +695,7 @@ impl AnnualPrepared {
         }
         let above = |mut c: Vec<usize>, &s: &usize| {
             let r = &self.sensors[s];
+            let mut hint = NO_HINT;
             for h in &self.lit {
                 let Some(sun) = &h.sun else { continue };
                 // The visibility is at most 1: no ray where the free disk stays below.
@@ -699,8 +703,9 @@ impl AnnualPrepared {
                 if f64::from(sun.illuminance(r.position, r.normal) as f32) <= threshold_lx {
                     continue;
                 }
-                c[h.record] +=
-                    usize::from(f64::from(self.sun_direct(sun, r) as f32) > threshold_lx);
+                c[h.record] += usize::from(
+                    f64::from(self.sun_direct(sun, r, &mut hint) as f32) > threshold_lx,
+                );
             }
             c
         };
@@ -721,7 +726,11 @@ impl AnnualPrepared {
             .par_iter()
             .map(|&s| {
                 let r = &self.sensors[s];
-                self.lit.iter().map(|h| self.sun_at(h, r)).collect()
+                let mut hint = NO_HINT;
+                self.lit
+                    .iter()
+                    .map(|h| self.sun_at(h, r, &mut hint))
+                    .collect()
             })
             .collect();
         let mut counts = vec![0; self.hours.len()];

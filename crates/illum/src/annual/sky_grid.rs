@@ -84,9 +84,10 @@ impl SkyGrid {
         let t = a - ring as f64;
         let b = az / d;
         let bi = b as usize;
-        let j0 = bi % na;
+        // bi ≤ na (az ≤ 2π): a compare for the remainder (the same values, no division).
+        let j0 = if bi < na { bi } else { bi % na };
         let u = b - bi as f64;
-        let j1 = (j0 + 1) % na;
+        let j1 = if j0 + 1 < na { j0 + 1 } else { 0 };
         let lower = ring * na;
         f(lower + j0, (1.0 - t) * (1.0 - u));
         f(lower + j1, (1.0 - t) * u);

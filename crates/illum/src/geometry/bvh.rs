@@ -47,6 +47,9 @@ impl Triangle {
     }
 }
 
+/// The hint of [`Bvh::any_hit_hinted`] that names no triangle.
+pub const NO_HINT: u32 = u32::MAX;
+
 /// A ray `o + t d` prepared for the watertight ray–triangle test of S. Woop, C. Benthin and
 /// I. Wald, "Watertight ray/triangle intersection", *JCGT* 2(1), 2013.
 ///
@@ -490,6 +493,26 @@ impl Bvh {
     /// watertight test of [`Ray`] (a ray through an edge or vertex shared by triangles is
     /// blocked). False for a zero or non-finite `d`.
     pub fn any_hit(&self, o: DVec3, d: DVec3, t_min: f64, t_max: f64) -> bool {
+        let mut hint = NO_HINT;
+        self.any_hit_hinted(o, d, t_min, t_max, &mut hint)
+    }
+
+    /// [`Bvh::any_hit`], testing first the triangle `*hint` (an index into the hierarchy's
+    /// triangles, as an earlier call left it; [`NO_HINT`] for none), and leaving in `hint`
+    /// the triangle that blocks the ray when the traversal finds one. The same answer as
+    /// [`Bvh::any_hit`]: that traversal answers exactly as testing every triangle by the same
+    /// watertight test (`tests/bvh_any_hit.rs`), so a hinted triangle that the test finds
+    /// crossed is a hit it reports too. Rays from one point towards nearby directions (a
+    /// patch's sun nodes from its Gauss points, a sensor's sun hour after hour) are mostly
+    /// blocked by the same triangle: one triangle test instead of a traversal.
+    pub fn any_hit_hinted(
+        &self,
+        o: DVec3,
+        d: DVec3,
+        t_min: f64,
+        t_max: f64,
+        hint: &mut u32,
+    ) -> bool {
         if self.nodes.is_empty() {
             return false;
         }
@@ -497,9 +520,9 @@ impl Bvh {
             return false;
         };
         match ray.kz {
-            0 => self.any_hit_wide::<0>(&ray, d, t_min, t_max),
-            1 => self.any_hit_wide::<1>(&ray, d, t_min, t_max),
-            _ => self.any_hit_wide::<2>(&ray, d, t_min, t_max),
+            0 => self.any_hit_wide::<0>(&ray, d, t_min, t_max, hint),
+            1 => self.any_hit_wide::<1>(&ray, d, t_min, t_max, hint),
+            _ => self.any_hit_wide::<2>(&ray, d, t_min, t_max, hint),
         }
     }
 

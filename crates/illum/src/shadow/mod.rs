@@ -214,7 +214,19 @@ impl Occluders {
 
     /// [`Occluders::visibility`] of the ray from `p` along `dir` (to a distant source).
     pub fn visibility_towards(&self, p: DVec3, n: DVec3, dir: DVec3) -> f64 {
-        if self.blocked_towards(p, n, dir) {
+        let mut hint = crate::geometry::bvh::NO_HINT;
+        self.visibility_towards_hinted(p, n, dir, &mut hint)
+    }
+
+    /// [`Occluders::visibility_towards`] with a blocker hint ([`Bvh::any_hit_hinted`], of
+    /// [`Occluders::bvh`]; start from [`crate::geometry::bvh::NO_HINT`]): the
+    /// same value, `hint` left naming the occluder that blocked the ray, if one did.
+    pub fn visibility_towards_hinted(&self, p: DVec3, n: DVec3, dir: DVec3, hint: &mut u32) -> f64 {
+        let o = p + n * self.eps;
+        if self
+            .bvh
+            .any_hit_hinted(o, dir.normalize(), self.eps, f64::INFINITY, hint)
+        {
             return 0.0;
         }
         let Some(panes) = &self.panes else { return 1.0 };

@@ -206,19 +206,25 @@ impl BoxRay {
 }
 
 impl Bvh {
-    /// [`Bvh::any_hit`] through the wide nodes, for a ray whose largest component is along
-    /// axis `KZ`.
+    /// [`Bvh::any_hit_hinted`] through the wide nodes, for a ray whose largest component is
+    /// along axis `KZ`: the hinted triangle first, the blocker found left in `hint`.
     pub(super) fn any_hit_wide<const KZ: usize>(
         &self,
         ray: &Ray,
         d: DVec3,
         t_min: f64,
         t_max: f64,
+        hint: &mut u32,
     ) -> bool {
+        let inside =
+            |t: &super::Triangle| ray.test::<KZ>(t).is_some_and(|t| t > t_min && t < t_max);
+        if self.tris.get(*hint as usize).is_some_and(inside) {
+            return true;
+        }
         if self.wide.small {
-            self.any_hit_stack::<KZ, STACK_SMALL>(ray, d, t_min, t_max)
+            self.any_hit_stack::<KZ, STACK_SMALL>(ray, d, t_min, t_max, hint)
         } else {
-            self.any_hit_stack::<KZ, STACK>(ray, d, t_min, t_max)
+            self.any_hit_stack::<KZ, STACK>(ray, d, t_min, t_max, hint)
         }
     }
 
@@ -229,6 +235,7 @@ impl Bvh {
         d: DVec3,
         t_min: f64,
         t_max: f64,
+        hint: &mut u32,
     ) -> bool {
         let inside =
             |t: &super::Triangle| ray.test::<KZ>(t).is_some_and(|t| t > t_min && t < t_max);
@@ -249,7 +256,8 @@ impl Bvh {
                 let c = node.count[k];
                 if c > 0 {
                     let s = node.child[k] as usize;
-                    if self.tris[s..s + c as usize].iter().any(inside) {
+                    if let Some(i) = self.tris[s..s + c as usize].iter().position(inside) {
+                        *hint = (s + i) as u32;
                         return true;
                     }
                 } else {
@@ -259,7 +267,11 @@ impl Bvh {
             }
             if sp + m > N {
                 // Deeper than any tree the builder makes; answer by the slow path.
-                return self.tris.iter().any(inside);
+                let found = self.tris.iter().position(inside);
+                if let Some(i) = found {
+                    *hint = i as u32;
+                }
+                return found.is_some();
             }
             // Insertion by entry distance, farthest first (m ≤ 4).
             for j in 1..m {

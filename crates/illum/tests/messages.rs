@@ -16,7 +16,7 @@ fn a_key_of_another_table_is_pointed_to() {
     assert_eq!((e.line, scene_key(&e)), (5, "maintenance_factor"), "{e}");
     assert!(
         e.message
-            .contains("('maintenance_factor' is a key of [[light]])"),
+            .contains("('maintenance_factor' is a key of [[light]] and [[array]])"),
         "{e}"
     );
     let e = error("[[grid]]\ncorner = [0, 0, 0]\nedge1 = [1, 0, 0]\nedge2 = [0, 1, 0]\npoints = [2, 2]\ntolerance = 0.01\n");
@@ -27,7 +27,7 @@ fn a_key_of_another_table_is_pointed_to() {
     let e = error("[calc]\nspacing = 0.1\n");
     assert!(
         e.message
-            .contains("('spacing' is a key of [[grid]] and a room's workplane)"),
+            .contains("('spacing' is a key of [[array]], [[grid]] and a room's workplane)"),
         "{e}"
     );
     let e = error(&format!(
@@ -35,7 +35,7 @@ fn a_key_of_another_table_is_pointed_to() {
     ));
     assert!(
         e.message
-            .contains("('edge1' is a key of [[light]] and [[grid]])"),
+            .contains("('edge1' is a key of [[light]], [[array]], [[observer]], [[grid]], [[task]] and [[anti_panic]])"),
         "{e}"
     );
     // A known other name of a key the table takes: suggested, not sent elsewhere.

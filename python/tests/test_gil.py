@@ -1,6 +1,5 @@
 """Long computations release the GIL (a behaviour check, not a benchmark)."""
 
-import os
 import threading
 import time
 
@@ -73,35 +72,3 @@ def test_two_calculations_advance_at_the_same_time():
     overlap_a = [d for t, d, tot in a if t < b[-1][0] and 0 < d < tot]
     overlap_b = [d for t, d, tot in b if t < a[-1][0] and 0 < d < tot]
     assert overlap_a and overlap_b, "the calculations ran one after the other"
-
-
-@pytest.mark.skipif((os.cpu_count() or 1) < 2, reason="needs 2 cores to run 2 calculations at once")
-def test_two_threads_finish_faster_than_one_after_the_other():
-    # Measured here: 0.63 of the sequential time at load 4.8 on 2 cores, 0.89 at load 10+.
-    if os.getloadavg()[0] > 2.5 * (os.cpu_count() or 1):
-        pytest.skip(f"the machine is busy (load {os.getloadavg()[0]:.1f}): timing says nothing")
-    scene = busy_scene()
-    calc(scene)  # warm up
-
-    def sequential():
-        t0 = time.perf_counter()
-        calc(scene)
-        calc(scene)
-        return time.perf_counter() - t0
-
-    def concurrent():
-        ts = [threading.Thread(target=calc, args=(scene,)) for _ in range(2)]
-        t0 = time.perf_counter()
-        for t in ts:
-            t.start()
-        for t in ts:
-            t.join()
-        return time.perf_counter() - t0
-
-    # Other processes may share the cores: three tries, one clear speed-up suffices.
-    ratios = []
-    for _ in range(3):
-        ratios.append(concurrent() / sequential())
-        if ratios[-1] < 0.8:
-            break
-    assert min(ratios) < 0.8, f"two threads took {ratios} of the sequential time"

@@ -143,3 +143,15 @@ fn a_key_of_other_tables_names_every_one() {
     let text = format!("{LIGHT}{GRID}view = [1, 0, 0]\n");
     assert!(error(&text).message.contains("[[observer]]"), "view");
 }
+
+/// A light's key that no light type takes but another table does (`tau` of a pane) is
+/// hinted like any other table's (the lights' own hint named only other light types).
+#[test]
+fn a_light_key_of_another_table_is_hinted() {
+    let text = format!("{GRID}{LIGHT}tau = 0.5\n");
+    let e = error(&text);
+    assert!(e.message.contains("('tau' is a key of [[surface]]"), "{e}");
+    // Another light type's key keeps the light types' hint.
+    let text = format!("{GRID}{LIGHT}exponent = 3\n");
+    assert!(error(&text).message.contains("lights)"), "{}", error(&text));
+}

@@ -442,7 +442,11 @@ fn read_light<'a, 'i>(
     known.extend(Emission::ALL.iter().flat_map(|e| e.keys()));
     if let Some((key, line)) = tb.first_unknown(&known) {
         let what = format!("a {name} light");
-        let more = elsewhere(key, ty);
+        let mut more = elsewhere(key, ty);
+        if more.is_empty() {
+            // Not another light type's key: perhaps another table's (`tau` of [[surface]]).
+            more = crate::scene::key_elsewhere(key, "[[light]]", &allowed);
+        }
         let m = unknown_key_message(key, &what, &allowed, &more);
         src.defer_unknown(tb.err_at(line, key, m));
     }

@@ -14,8 +14,10 @@ pub enum PlanKind {
     Surface,
     /// A calculation grid: a blue dashed rectangle with its name.
     Grid,
-    /// A task area or anti-panic area: an orange rectangle with its name.
+    /// A task area: an orange rectangle with its name.
     Task,
+    /// An anti-panic area: drawn as a task area (the legend names it apart).
+    AntiPanic,
     /// An escape route's centre line: a green line with its name.
     Route,
     /// A luminaire: a marker with its name (two or more points: a linear light, drawn as a
@@ -101,6 +103,7 @@ impl Plan {
             PlanKind::Grid,
             PlanKind::TaskBand,
             PlanKind::Task,
+            PlanKind::AntiPanic,
             PlanKind::Route,
             PlanKind::LuminousArea,
             PlanKind::Luminaire,
@@ -133,29 +136,39 @@ impl Plan {
         let has = |k: PlanKind| self.items.iter().any(|i| i.kind == k);
         let linear = |i: &PlanItem| i.kind == PlanKind::Luminaire && i.points.len() >= 2;
         let point = |i: &PlanItem| i.kind == PlanKind::Luminaire && i.points.len() < 2;
-        let tasks = match (
+        let areas = match (has(PlanKind::Task), has(PlanKind::AntiPanic)) {
+            (true, true) => "task and anti-panic areas",
+            (false, true) => "anti-panic areas",
+            _ => "task areas",
+        };
+        let bands = match (
             self.band_shows("surrounding"),
             self.band_shows("background"),
         ) {
-            (true, true) => {
-                "orange: task and anti-panic areas (dashed: 0.5 m surroundings, 3 m backgrounds)"
-            }
-            (true, false) => "orange: task and anti-panic areas (dashed: 0.5 m surroundings)",
-            (false, true) => "orange: task and anti-panic areas (dashed: 3 m backgrounds)",
-            (false, false) => "orange: task and anti-panic areas",
+            (true, true) => " (dashed: 0.5 m surroundings, 3 m backgrounds)",
+            (true, false) => " (dashed: 0.5 m surroundings)",
+            (false, true) => " (dashed: 3 m backgrounds)",
+            (false, false) => "",
+        };
+        let tasks = format!("orange: {areas}{bands}");
+        let glazed = self
+            .items
+            .iter()
+            .any(|i| i.kind == PlanKind::Opening && i.label == "glazed");
+        let openings = if glazed {
+            "blue: openings (white line: glazed)"
+        } else {
+            "blue: openings"
         };
         let lines = [
             vec![
                 (has(PlanKind::Surface), "grey: surfaces"),
                 (has(PlanKind::Room), "black: rooms' walls"),
-                (
-                    has(PlanKind::Opening),
-                    "blue: openings (white line: glazed)",
-                ),
+                (has(PlanKind::Opening), openings),
                 (has(PlanKind::Grid), "blue dashed: grids"),
             ],
             vec![
-                (has(PlanKind::Task), tasks),
+                (has(PlanKind::Task) || has(PlanKind::AntiPanic), &tasks),
                 (has(PlanKind::Route), "green: escape routes"),
             ],
             vec![
@@ -296,7 +309,7 @@ fn draw(svg: &mut Svg, it: &PlanItem, pts: &[(f64, f64)]) {
                 PALETTE[1]
             ));
         }
-        PlanKind::Task => {
+        PlanKind::Task | PlanKind::AntiPanic => {
             svg.polygon(pts, "none", Some(PALETTE[1]), 2.0);
             let c = centre(pts);
             svg.text(c.0, c.1 + 5.0, &it.label, 13.0, Anchor::Middle, PALETTE[1]);
@@ -390,10 +403,39 @@ mod tests {
         );
         let svg = plan(9.0).to_svg(800.0).unwrap();
         assert!(
-            svg.contains("orange: task and anti-panic areas (dashed: 0.5 m surroundings)<"),
+            svg.contains("orange: task areas (dashed: 0.5 m surroundings)<"),
             "{svg}"
         );
         assert!(!svg.contains("backgrounds"), "{svg}");
+    }
+
+    /// Anti-panic areas and glazed openings are named only where the plan has them (the
+    /// office's plan, with task areas only, read "task and anti-panic areas"; a room with
+    /// an unglazed opening "white line: glazed").
+    #[test]
+    fn the_legend_names_anti_panic_areas_and_glazing_only_where_drawn() {
+        let rect = [(0.0, 0.0), (1.0, 0.0), (1.0, 1.0), (0.0, 1.0)];
+        let legend = |items: Vec<PlanItem>| {
+            let plan = Plan {
+                title: "t".into(),
+                items,
+            };
+            plan.legend().join("\n")
+        };
+        let open = |label| item(PlanKind::Opening, label, &[(0.0, 0.0), (1.0, 0.0)]);
+        let task = || item(PlanKind::Task, "desk", &rect);
+        let panic = || item(PlanKind::AntiPanic, "hall", &rect);
+        let l = legend(vec![task(), open("")]);
+        assert!(
+            l.contains("orange: task areas") && l.contains("blue: openings"),
+            "{l}"
+        );
+        assert!(!l.contains("anti-panic") && !l.contains("glazed"), "{l}");
+        let l = legend(vec![panic(), open("glazed")]);
+        assert!(l.contains("orange: anti-panic areas"), "{l}");
+        assert!(l.contains("blue: openings (white line: glazed)"), "{l}");
+        let l = legend(vec![task(), panic()]);
+        assert!(l.contains("orange: task and anti-panic areas"), "{l}");
     }
 
     /// The legend names only what the plan draws: no rooms, openings, task areas, escape

@@ -337,7 +337,11 @@ pub fn plan_of(scene: &Scene) -> Plan {
         }
     }
     for a in &c.anti_panic {
-        push(PlanKind::Task, &a.name, rect(a.corner, a.edge1, a.edge2));
+        push(
+            PlanKind::AntiPanic,
+            &a.name,
+            rect(a.corner, a.edge1, a.edge2),
+        );
     }
     for r in &c.escape_routes {
         push(

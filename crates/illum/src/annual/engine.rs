@@ -210,7 +210,14 @@ pub fn prepare(
     // independent: computed at the same time (the LU's serial part overlaps the hours).
     let ((hours, lit, tally), transfer) = rayon::join(
         || hours(weather, options, scene.quantity, &layout),
-        || room_transfer(scene, occ.as_ref(), progress),
+        || {
+            let near = if options.refine_near_sensors {
+                &sensors[..]
+            } else {
+                &[]
+            };
+            room_transfer(scene, occ.as_ref(), near, progress)
+        },
     );
     let transfer = transfer?;
     tally_warnings(&tally, &mut warnings);
@@ -249,10 +256,12 @@ pub fn prepare(
 }
 
 /// The room's interreflection (form factors and LU factors), when the scene's surfaces
-/// reflect and it has occluders; `None` otherwise.
+/// reflect and it has occluders; `None` otherwise. The patches near the `sensors` are refined
+/// ([`Transfer::with_panes_near`]; none when it is empty).
 fn room_transfer(
     scene: &Scene,
     occ: Option<&Occluders>,
+    sensors: &[Receiver],
     progress: &dyn Progress,
 ) -> Result<Option<Transfer>, RadiosityError> {
     let Some(occ) = occ.filter(|_| scene.interreflection()) else {
@@ -268,7 +277,9 @@ fn room_transfer(
             .filter_map(|s| Some((s.name.as_str(), s.faces.as_slice(), s.glazing?))),
         &room,
     );
-    Transfer::with_panes(&room, panes, occ, &scene.calc.radiosity, progress).map(Some)
+    let near: Vec<DVec3> = sensors.iter().map(|r| r.position).collect();
+    let opt = &scene.calc.radiosity;
+    Transfer::with_panes_near(&room, panes, occ, opt, &near, progress).map(Some)
 }
 
 /// The exitances of the patches for the basis `columns` of their `direct` rows (patch-major

@@ -70,6 +70,18 @@ pub struct AnnualOptions {
     /// Where each interreflection patch's direct light (sky, ground, sun nodes) is taken:
     /// `patch_direct_points` (docs/scene.md), always written in results.json.
     pub patch_direct_points: PatchPoints,
+    /// `refine_near_sensors` (docs/scene.md; default `false`): the interreflection patches
+    /// near a sensor split into four, those closer to it than half their longest edge
+    /// ([`crate::radiosity::Transfer::with_panes_near`]). Off by default: on
+    /// examples/annual.toml it takes the patches from 628 to 1024 and the CPU time about
+    /// 1.9× (against Radiance's deep reference: the sensor 0.25 m from the east wall −2.07 %
+    /// → −0.99 %, the largest error 2.07 → 1.66 %). Written in results.json only when `true`.
+    #[serde(skip_serializing_if = "is_false")]
+    pub refine_near_sensors: bool,
+}
+
+fn is_false(b: &bool) -> bool {
+    !*b
 }
 
 /// The points of an interreflection patch (a triangle) at which its direct light is taken,
@@ -124,6 +136,7 @@ impl Default for AnnualOptions {
             indirect_sun: None,
             efficacy: EfficacySource::Perez1990,
             patch_direct_points: PatchPoints::Adaptive,
+            refine_near_sensors: false,
         }
     }
 }

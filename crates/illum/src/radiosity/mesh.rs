@@ -236,3 +236,56 @@ pub(super) struct Refined {
     /// Whether refinement stopped at [`MAX_PATCHES`].
     pub(super) limited: bool,
 }
+
+/// Distance (m) from `x` to the triangle `v` (its nearest point, inside or on an edge).
+fn distance_to_triangle(x: DVec3, v: &[DVec3; 3]) -> f64 {
+    let n = (v[1] - v[0]).cross(v[2] - v[0]);
+    let len2 = n.length_squared();
+    if len2 > 0.0 {
+        let q = x - n * ((x - v[0]).dot(n) / len2);
+        let inside = (0..3).all(|i| (v[(i + 1) % 3] - v[i]).cross(q - v[i]).dot(n) >= 0.0);
+        if inside {
+            return (x - q).length();
+        }
+    }
+    (0..3)
+        .map(|i| {
+            let (a, b) = (v[i], v[(i + 1) % 3]);
+            let ab = b - a;
+            let t = ((x - a).dot(ab) / ab.length_squared().max(f64::MIN_POSITIVE)).clamp(0.0, 1.0);
+            (x - (a + ab * t)).length()
+        })
+        .fold(f64::INFINITY, f64::min)
+}
+
+/// `patches` with each one closer to some point of `near` than `factor` × its size (longest
+/// edge) split into four, and its children again, at most `levels` times (to 4⁻ˡᵉᵛᵉˡˢ of its
+/// area): a receiver that close sees a patch's constant exitance over a large solid angle,
+/// where the exitance varies across the patch. Patches are split in order while the total
+/// stays within `limit` (the rest keep their size).
+pub fn refine_near(
+    patches: Vec<Patch>,
+    near: &[DVec3],
+    factor: f64,
+    levels: usize,
+    limit: usize,
+) -> Vec<Patch> {
+    let close = |p: &Patch| {
+        let d = factor * p.size();
+        near.iter().any(|&x| distance_to_triangle(x, &p.v) < d)
+    };
+    let mut count = patches.len();
+    let mut out = Vec::with_capacity(count);
+    for p in patches {
+        let mut stack = vec![(p, 0)];
+        while let Some((p, level)) = stack.pop() {
+            if level < levels && count + 3 <= limit && close(&p) {
+                count += 3;
+                stack.extend(p.split().map(|c| (c, level + 1)));
+            } else {
+                out.push(p);
+            }
+        }
+    }
+    out
+}

@@ -5,6 +5,7 @@
 use super::form_factor::{
     column_weights, form_factors, point_factors, FaceSet, FaceVisibility, PatchRuns, Rows,
 };
+use super::mesh::refine_near;
 use super::solve::{iterate, lu_solve, Coarse, System};
 use super::{mesh, Patch, RadiosityError, RadiosityOptions, ReflectingSurface};
 use crate::progress::Progress;
@@ -16,6 +17,18 @@ use rayon::prelude::*;
 /// bytes: 32 MB at the limit) so that each solution is one back-substitution; above it every
 /// solution iterates.
 const DENSE_MAX_PATCHES: usize = 2000;
+
+/// [`Transfer::with_panes_near`]: a patch nearer to a receiver than this × its longest edge
+/// is split into four. On examples/annual.toml (0.5 m², 96 + 1 sensors at 0.8 m, 0.25 m from
+/// the walls) 0.5 splits the wall patches beside the perimeter's sensors and not the floor's
+/// under every sensor (1.25 m edges, 0.8 m away), which 0.75 and 1 do (1999 patches, at the
+/// limit, for no better accuracy).
+pub const NEAR_FACTOR: f64 = 0.5;
+
+/// [`Transfer::with_panes_near`]: the most times a patch near a receiver is split (1: to 1/4
+/// of its area). On examples/annual.toml a second level (1192 patches instead of 1024)
+/// changed no sensor's error against Radiance by more than 0.02 points.
+pub const NEAR_LEVELS: usize = 1;
 
 /// The interreflection operator of a set of reflecting surfaces: patches (an unrefined mesh
 /// at `max_patch_area`) and their form factors. Solutions for any direct light by
@@ -50,6 +63,19 @@ impl Transfer {
         opt: &RadiosityOptions,
         progress: &dyn Progress,
     ) -> Result<Transfer, RadiosityError> {
+        Transfer::build(surfaces, occ, opt, &[], progress)
+    }
+
+    /// [`Transfer::new`] with the patches near the receivers at `near` refined
+    /// ([`refine_near`] at [`NEAR_FACTOR`], [`NEAR_LEVELS`]; the refinement
+    /// stops at [`DENSE_MAX_PATCHES`] patches).
+    fn build(
+        surfaces: &[ReflectingSurface],
+        occ: &Occluders,
+        opt: &RadiosityOptions,
+        near: &[DVec3],
+        progress: &dyn Progress,
+    ) -> Result<Transfer, RadiosityError> {
         let count = super::patch_count(surfaces, opt.max_patch_area);
         if count > super::MAX_PATCHES as f64 {
             let suggested = opt.max_patch_area * count / super::MAX_PATCHES as f64;
@@ -60,7 +86,11 @@ impl Transfer {
                 suggested: (suggested * 1.01 * 1000.0).ceil() / 1000.0,
             });
         }
-        let patches = mesh(surfaces, opt.max_patch_area);
+        let mut patches = mesh(surfaces, opt.max_patch_area);
+        if !near.is_empty() {
+            let limit = DENSE_MAX_PATCHES.max(patches.len());
+            patches = refine_near(patches, near, NEAR_FACTOR, NEAR_LEVELS, limit);
+        }
         let faces = FaceSet::new(surfaces);
         let (rows, view) =
             form_factors(&patches, &PatchRuns::new(&patches), &faces, occ, progress)?;
@@ -94,9 +124,25 @@ impl Transfer {
         opt: &RadiosityOptions,
         progress: &dyn Progress,
     ) -> Result<Transfer, RadiosityError> {
+        Transfer::with_panes_near(surfaces, panes, occ, opt, &[], progress)
+    }
+
+    /// [`Transfer::with_panes`] with the patches near the receivers at `near` (m) split:
+    /// one closer to a receiver than [`NEAR_FACTOR`] × its longest edge into four, at most
+    /// [`NEAR_LEVELS`] times, while the patches stay within [`DENSE_MAX_PATCHES`]. A receiver
+    /// near a large patch (a sensor beside a wall) sees its constant exitance over a large
+    /// solid angle, where the exitance varies across it.
+    pub fn with_panes_near(
+        surfaces: &[ReflectingSurface],
+        panes: Vec<ReflectingSurface>,
+        occ: &Occluders,
+        opt: &RadiosityOptions,
+        near: &[DVec3],
+        progress: &dyn Progress,
+    ) -> Result<Transfer, RadiosityError> {
         let first = surfaces.len();
         let all: Vec<ReflectingSurface> = surfaces.iter().cloned().chain(panes).collect();
-        let mut t = Transfer::new(&all, occ, opt, progress)?;
+        let mut t = Transfer::build(&all, occ, opt, near, progress)?;
         t.first_pane = first;
         Ok(t)
     }

@@ -6,7 +6,7 @@ use crate::annual::{AnnualOptions, EfficacySource, PatchPoints, Shading, SkyGrid
 use toml::de::DeValue;
 
 /// The keys of `[annual]`.
-pub const ANNUAL_KEYS: [SceneKey; 15] = [
+pub const ANNUAL_KEYS: [SceneKey; 16] = [
     SceneKey::new(
         "occupied_start_h",
         "h",
@@ -91,6 +91,12 @@ pub const ANNUAL_KEYS: [SceneKey; 15] = [
         "",
         "\"adaptive\"",
         "points per interreflection patch for its direct light: \"adaptive\" (the default: the sun nodes' rays from the Gauss points on every patch; the sky and ground at the centroid, and at the Gauss points on the patches whose view of the outside varies faster than linearly; see below), 1 (the centroid everywhere), 3 (Gauss points everywhere, exact for a quadratic variation; more CPU)",
+    ),
+    SceneKey::new(
+        "refine_near_sensors",
+        "",
+        "false",
+        "true: split into four every interreflection patch closer to a sensor than half its longest edge (in the order of the surfaces, while the patches stay within 2000): a sensor beside a wall otherwise sees a large patch's constant exitance at close range. On examples/annual.toml: the sensor 0.25 m from the east wall −2.07 % → −0.99 % against Radiance, 628 → 1024 patches, about 1.9× the CPU time",
     ),
 ];
 
@@ -230,6 +236,9 @@ pub(super) fn parse_annual(
         }
     };
     o.patch_direct_points = patch_points(tb)?;
+    if let Some(b) = tb.bool_opt("refine_near_sensors")? {
+        o.refine_near_sensors = b;
+    }
     Ok(o)
 }
 

@@ -75,3 +75,27 @@ fn a_sensor_beside_a_wall_matches_a_uniformly_fine_mesh() {
         assert!(before.abs() > 1e-2, "DNI {dni}: unrefined {before:+.4}");
     }
 }
+
+/// `refine_near_sensors`: off unless given, read as given, and a value that is not a boolean
+/// refused at its line with the key named.
+#[test]
+fn refine_near_sensors_is_read_and_checked() {
+    let base = "[[point]]\nposition = [0, 0, 0.8]\n[annual]\n";
+    let read = |extra: &str| {
+        illum::scene::parse(
+            &format!("{base}{extra}\n"),
+            Path::new("t.toml"),
+            Path::new("."),
+        )
+    };
+    let on = |extra: &str| read(extra).unwrap().annual.unwrap().refine_near_sensors;
+    assert!(!on(""));
+    assert!(on("refine_near_sensors = true"));
+    assert!(!on("refine_near_sensors = false"));
+    let e = read("refine_near_sensors = \"yes\"").unwrap_err();
+    assert_eq!(
+        (e.line, illum::scene::scene_key(&e)),
+        (4, "refine_near_sensors"),
+        "{e}"
+    );
+}

@@ -74,7 +74,7 @@ pub struct AnnualOptions {
     /// near a sensor split into four, those closer to it than half their longest edge
     /// ([`crate::radiosity::Transfer::with_panes_near`]). Off by default: on
     /// examples/annual.toml it takes the patches from 628 to 1024 and the CPU time about
-    /// 1.9× (against Radiance's deep reference: the sensor 0.25 m from the east wall −2.07 %
+    /// 1.5× (against Radiance's deep reference: the sensor 0.25 m from the east wall −2.07 %
     /// → −0.99 %, the largest error 2.07 → 1.66 %). Written in results.json only when `true`.
     #[serde(skip_serializing_if = "is_false")]
     pub refine_near_sensors: bool,

@@ -96,7 +96,7 @@ pub const ANNUAL_KEYS: [SceneKey; 16] = [
         "refine_near_sensors",
         "",
         "false",
-        "true: split into four every interreflection patch closer to a sensor than half its longest edge (in the order of the surfaces, while the patches stay within 2000): a sensor beside a wall otherwise sees a large patch's constant exitance at close range. On examples/annual.toml: the sensor 0.25 m from the east wall −2.07 % → −0.99 % against Radiance, 628 → 1024 patches, about 1.9× the CPU time",
+        "true: split into four every interreflection patch closer to a sensor than half its longest edge (in the order of the surfaces, while the patches stay within 2000): a sensor beside a wall otherwise sees a large patch's constant exitance at close range. On examples/annual.toml: the sensor 0.25 m from the east wall −2.07 % → −0.99 % against Radiance, 628 → 1024 patches, about 1.5× the CPU time (0.47 → 0.69 CPU-s)",
     ),
 ];
 

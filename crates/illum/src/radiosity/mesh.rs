@@ -8,6 +8,7 @@ use crate::light::Light;
 use crate::progress::{Cancelled, Progress};
 use crate::shadow::{Occluders, ShadowOptions};
 use glam::DVec3;
+use rayon::prelude::*;
 use std::sync::Arc;
 
 /// The 3-point Gauss rule on a triangle (exact to degree 2): barycentric (2/3, 1/6, 1/6)
@@ -142,21 +143,29 @@ const DIRECT_SIZE_PER_DISTANCE: f64 = 0.5;
 /// distance is a lower bound of the light's distance to the triangle: the larger of its
 /// distance to the patch's plane and its distance to the centroid less the farthest
 /// vertex's.
+#[cfg(test)]
 fn direct_levels(lights: &[Arc<dyn Light>], p: &Patch) -> u32 {
+    lights
+        .iter()
+        .map(|l| light_levels(l.as_ref(), p))
+        .max()
+        .unwrap_or(0)
+}
+
+/// [`direct_levels`] for one light: 0 for a light without a position (distant, sky).
+fn light_levels(light: &dyn Light, p: &Patch) -> u32 {
+    let Some(x) = light.position() else {
+        return 0;
+    };
     let c = (p.v[0] + p.v[1] + p.v[2]) / 3.0;
-    let reach = p.v.iter().map(|v| (*v - c).length()).fold(0.0, f64::max);
-    let size = p.size();
-    let mut levels = 0;
-    for x in lights.iter().filter_map(|l| l.position()) {
-        let height = (x - c).dot(p.normal);
-        if height <= 0.0 {
-            continue; // behind the patch or in its plane: no light on it
-        }
-        let d = height.max((x - c).length() - reach);
-        let need = (size / (DIRECT_SIZE_PER_DISTANCE * d)).log2().ceil();
-        levels = levels.max(need.clamp(0.0, MAX_DIRECT_LEVELS as f64) as u32);
+    let height = (x - c).dot(p.normal);
+    if height <= 0.0 {
+        return 0; // behind the patch or in its plane: no light on it
     }
-    levels
+    let reach = p.v.iter().map(|v| (*v - c).length()).fold(0.0, f64::max);
+    let d = height.max((x - c).length() - reach);
+    let need = (p.size() / (DIRECT_SIZE_PER_DISTANCE * d)).log2().ceil();
+    need.clamp(0.0, MAX_DIRECT_LEVELS as f64) as u32
 }
 
 /// The Gauss points of `p`'s triangle split `levels` times by midpoints (3 · 4ˡᵉᵛᵉˡˢ
@@ -182,35 +191,67 @@ pub(super) fn direct_at_patches(
     sopt: &ShadowOptions,
     progress: &dyn Progress,
 ) -> Result<Vec<[f64; 3]>, Cancelled> {
-    let levels: Vec<u32> = patches.iter().map(|p| direct_levels(lights, p)).collect();
-    let mut receivers: Vec<Receiver> = Vec::with_capacity(3 * patches.len());
-    for (p, &k) in patches.iter().zip(&levels) {
-        let mut points = gauss_points(&p.v).to_vec();
-        if k > 0 {
-            points.extend(sub_gauss_points(p, k));
-        }
-        receivers.extend(points.into_iter().map(|q| Receiver {
-            position: q,
-            normal: p.normal,
-        }));
-    }
+    let receivers: Vec<Receiver> = patches
+        .iter()
+        .flat_map(|p| {
+            gauss_points(&p.v).map(|q| Receiver {
+                position: q,
+                normal: p.normal,
+            })
+        })
+        .collect();
     progress.add_work(receivers.len() as u64);
     let shaded: Vec<Shaded> = evaluate(Receivers::List(&receivers), progress, |p, n, o| {
         shadowed_row(lights, p, n, occ, sopt, o)
     })?;
-    let mut values = shaded.iter().map(|s| s.value);
-    Ok(levels
-        .iter()
-        .map(|&k| {
-            let d: [f64; 3] = std::array::from_fn(|_| values.next().unwrap_or(0.0));
-            if k == 0 {
-                return d;
-            }
-            let n = 3usize << (2 * k);
-            let fine = values.by_ref().take(n).sum::<f64>() / n as f64;
-            scaled_to_mean(d, fine)
-        })
+    let coarse: Vec<[f64; 3]> = shaded
+        .chunks_exact(3)
+        .map(|c| [c[0].value, c[1].value, c[2].value])
+        .collect();
+    Ok(patches
+        .par_iter()
+        .zip(coarse)
+        .map(|(p, d)| near_lights_refined(lights, p, d, occ, sopt))
         .collect())
+}
+
+/// `d`, the 3-point values of all `lights` on `p`, with the part of the lights near `p`
+/// ([`light_levels`] > 0) integrated on the split triangle instead: their 3-point mean
+/// taken out, their fine mean put in, and `d` scaled to the result. Only the near lights
+/// are evaluated at the fine points (a hundred lights under a ceiling made every near patch
+/// evaluate all of them at up to 3072 points).
+fn near_lights_refined(
+    lights: &[Arc<dyn Light>],
+    p: &Patch,
+    d: [f64; 3],
+    occ: &Occluders,
+    sopt: &ShadowOptions,
+) -> [f64; 3] {
+    let near: Vec<(Arc<dyn Light>, u32)> = lights
+        .iter()
+        .map(|l| (l.clone(), light_levels(l.as_ref(), p)))
+        .filter(|(_, k)| *k > 0)
+        .collect();
+    if near.is_empty() {
+        return d;
+    }
+    let mean_of = |light: &Arc<dyn Light>, points: &[DVec3]| -> f64 {
+        let mut out = vec![Shaded::default(); points.len()];
+        shadowed_row(
+            std::slice::from_ref(light),
+            points,
+            p.normal,
+            occ,
+            sopt,
+            &mut out,
+        );
+        out.iter().map(|s| s.value).sum::<f64>() / points.len() as f64
+    };
+    let corners = gauss_points(&p.v);
+    let mean = near.iter().fold((d[0] + d[1] + d[2]) / 3.0, |m, (l, k)| {
+        m - mean_of(l, &corners) + mean_of(l, &sub_gauss_points(p, *k))
+    });
+    scaled_to_mean(d, mean.max(0.0))
 }
 
 /// `d` scaled so that its mean is `mean` (all `mean` where `d`'s mean is not positive).
@@ -357,7 +398,6 @@ pub fn refine_near(
     }
     out
 }
-
 
 #[cfg(test)]
 mod tests {

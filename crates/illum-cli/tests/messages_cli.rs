@@ -325,11 +325,9 @@ fn a_weather_directory_is_called_one() {
     assert!(e.contains(&want), "{e}");
 }
 
-/// Writes `text` as `name` in a fresh directory; its path.
+/// Writes `text` as `name` in a fresh directory; its path as an argument.
 fn scene_file(tag: &str, name: &str, text: &str) -> String {
-    let p = tmpdir(tag).join(name);
-    fs::write(&p, text).unwrap();
-    p.to_string_lossy().into_owned()
+    common::text(&common::scene_file(tag, name, text))
 }
 
 /// Two directional lights of 1e308 lx straight down on a cylindrical grid: its values (the

@@ -3,20 +3,8 @@
 //! the record of an output set.
 
 mod common;
-use common::{illum, repo, stderr, stdout, tmpdir};
+use common::{illum, repo, scene_file, stderr, stdout, text, tmpdir};
 use std::fs;
-use std::path::PathBuf;
-
-/// Writes `text` as `name` in a fresh directory; its path.
-fn scene_file(tag: &str, name: &str, text: &str) -> PathBuf {
-    let p = tmpdir(tag).join(name);
-    fs::write(&p, text).unwrap();
-    p
-}
-
-fn text(p: &std::path::Path) -> String {
-    p.to_string_lossy().into_owned()
-}
 
 /// A cylindrical point level with a light whose cylindrical illuminance overflows (its
 /// horizontal one is 0 there): the light is named. The diagnosis summed the horizontal

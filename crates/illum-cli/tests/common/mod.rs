@@ -49,3 +49,15 @@ pub fn tmpdir(tag: &str) -> std::path::PathBuf {
     std::fs::create_dir_all(&d).unwrap();
     d
 }
+
+/// Writes `text` as `name` in a fresh scratch directory for `tag`; its path.
+pub fn scene_file(tag: &str, name: &str, text: &str) -> std::path::PathBuf {
+    let p = tmpdir(tag).join(name);
+    std::fs::write(&p, text).unwrap();
+    p
+}
+
+/// A path as an argument.
+pub fn text(p: &std::path::Path) -> String {
+    p.to_string_lossy().into_owned()
+}

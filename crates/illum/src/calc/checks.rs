@@ -212,7 +212,7 @@ fn balance_warning(sol: &crate::radiosity::Solution) -> Option<String> {
     let excess = sol.absorbed_flux / sol.emitted_flux.max(1e-300) - 1.0;
     (excess > BALANCE_SLACK).then(|| {
         format!(
-            "interreflection: the reflecting surfaces absorb {:.2} % more flux than the lights emit (lost_fraction {:.2e}): the direct light on the patches nearest a light is integrated too coarsely; a smaller [calc] max_patch_area or moving the light away from the surface helps",
+            "interreflection: the reflecting surfaces absorb {:.2} % more flux than the lights emit (lost_fraction {:.2e}): the direct light on the patches nearest a light is integrated too coarsely (a point-like light within about a centimetre of a surface, or a tube or polygon light close to one, whose nearness the rule judges by its centre); moving the light away from the surface helps",
             100.0 * excess,
             sol.lost_fraction()
         )

@@ -36,7 +36,7 @@ fn the_example_maps_have_fixed_scales() {
     hours_csv_names_its_units(&out);
     for m in ["da", "udi", "ase"] {
         let svg = read(out.join(format!("workplane_{m}.svg")));
-        assert!(svg.contains("white outlines: surfaces"), "{m}");
+        assert!(svg.contains("white outlines edged black: surfaces"), "{m}");
         assert!(
             !svg.contains("hatched grey cells"),
             "{m}: nothing is excluded"
@@ -62,11 +62,13 @@ fn the_example_maps_have_fixed_scales() {
         assert!(svg.contains(title), "{m}: no title '{title}'");
         if m == "ase" {
             assert!(
-                svg.contains("colour scale fixed at 0–3650 h (the occupied hours of the year)"),
+                svg.contains(
+                    "colour scale fixed at 0–1000 h (4 × the ASE limit of 250 h; more hours take the top colour)"
+                ),
                 "{m}"
             );
             assert!(
-                svg.contains(">3000</text>") && !svg.contains(">4000</text>"),
+                svg.contains(">1000</text>") && !svg.contains(">3000</text>"),
                 "{m}"
             );
         } else {

@@ -6,7 +6,7 @@ use crate::colormap::{encode_rgb_png, viridis, viridis_hex};
 use crate::labels::{Placer, Rect};
 use crate::rooms::LIGHT_COLOUR;
 pub use crate::rooms::{PlanRoom, PlanTask};
-use crate::smooth::{lattice, march, Lattice};
+use crate::smooth::{lattice, lattice_to, march, Border, Lattice};
 pub use crate::smooth::{levels_for, rotate_quarter, Axis, DF_LEVELS_PERCENT};
 use crate::svg::{Anchor, Svg};
 use crate::ticks::{label, nice_ticks};
@@ -337,7 +337,12 @@ fn clip_to(svg: &mut Svg, id: &str, l: &Layout) {
     ));
 }
 
-/// Surface outlines in (u, v), drawn in `colour`, the field's rooms and tasks, the light
+/// The dark edge drawn under the false-colour maps' white surface outlines, so that an
+/// outline on the white margin (a wall along the grid's border) shows too.
+const OUTLINE_EDGE: &str = "#333333";
+
+/// Surface outlines in (u, v), drawn in `colour` (on a dark edge when it is white), the
+/// field's rooms and tasks, the light
 /// markers (in [`LIGHT_COLOUR`]) and the tasks' names where they collide with none of
 /// these; returns what is drawn, for the labels drawn after (the isolines').
 fn overlay(
@@ -357,6 +362,9 @@ fn overlay(
     });
     for o in outlines {
         let pts: Vec<(f64, f64)> = o.iter().map(|&(u, v)| (x(u), y(v))).collect();
+        if colour == "#ffffff" {
+            svg.polygon(&pts, "none", Some(OUTLINE_EDGE), 3.0);
+        }
         svg.polygon(&pts, "none", Some(colour), 1.2);
         placer.line(&pts, true);
     }
@@ -871,7 +879,7 @@ fn false_colour_with(
     let surfaces = if outlines.is_empty() {
         ""
     } else {
-        "white outlines: surfaces; "
+        "white outlines edged black: surfaces; "
     };
     let lights = lights_legend(markers, &l);
     let mut lines = vec![
@@ -932,7 +940,10 @@ fn hatch_masked(svg: &mut Svg, f: &Field, l: &Layout) {
 /// A [`Mark`] on the plan: its isoline over the kept cells, and a dot on each kept cell
 /// above it.
 fn draw_mark(svg: &mut Svg, f: &Field, l: &Layout, m: &Mark) {
-    for line in march(&f.lattice(), m.level)
+    // Held past the outermost sensors: a linear trend there would bend the line into the
+    // border's half cells (a corner beside the window's sun patch), past sensors over it.
+    let held = lattice_to(f.n1, f.n2, f.len1, f.len2, f.values, Border::Held);
+    for line in march(&held, m.level)
         .into_iter()
         .flat_map(|x| f.unmasked_runs(x))
     {

@@ -1,6 +1,7 @@
 //! What the plan pictures share: the smooth interpolant of a grid of cell-centre values out to
-//! the grid's border (Catmull–Rom within cells, linear extrapolation over the half cell to
-//! the border), the isoline levels chosen for a range, and the scene axes of a plan.
+//! the grid's border (Catmull–Rom within cells; over the half cell to the border linear
+//! extrapolation, or the outermost value held, [`Border`]), the isoline levels chosen for a
+//! range, and the scene axes of a plan.
 
 /// The scene coordinate shown along one of a plan's axes: value = `origin` + `sign` · u, u
 /// the distance along the picture's axis (m).
@@ -117,10 +118,22 @@ impl Lattice {
     }
 }
 
-/// Value `i` of a sequence of `n`, extended linearly beyond both ends.
-fn extended(get: &dyn Fn(usize) -> f64, n: usize, i: isize) -> f64 {
-    if n == 1 {
-        return get(0);
+/// How the interpolant goes on over the half cell from the outermost cell centres to the
+/// border.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Border {
+    /// Linearly, with the slope between the last two centres (the isolux plans: light falls
+    /// off towards walls).
+    Linear,
+    /// Held at the outermost centre's value (a sensor metric, whose steep steps a linear
+    /// trend would carry past the last sensor: the ASE map's limit line).
+    Held,
+}
+
+/// Value `i` of a sequence of `n`, extended beyond both ends as `border` says.
+fn extended(get: &dyn Fn(usize) -> f64, n: usize, i: isize, border: Border) -> f64 {
+    if n == 1 || border == Border::Held {
+        return get((i.max(0) as usize).min(n - 1));
     }
     if i < 0 {
         let (a, b) = (get(0), get(1));
@@ -134,10 +147,13 @@ fn extended(get: &dyn Fn(usize) -> f64, n: usize, i: isize) -> f64 {
 }
 
 /// The Catmull–Rom spline through a sequence of `n` at index coordinate s.
-fn spline(get: &dyn Fn(usize) -> f64, n: usize, s: f64) -> f64 {
+fn spline(get: &dyn Fn(usize) -> f64, n: usize, s: f64, border: Border) -> f64 {
+    if border == Border::Held && (s <= 0.0 || s >= (n - 1) as f64) {
+        return get(if s <= 0.0 { 0 } else { n - 1 });
+    }
     let i = s.floor() as isize;
     let t = s - i as f64;
-    let p: [f64; 4] = std::array::from_fn(|k| extended(get, n, i - 1 + k as isize));
+    let p: [f64; 4] = std::array::from_fn(|k| extended(get, n, i - 1 + k as isize, border));
     0.5 * (2.0 * p[1]
         + (p[2] - p[0]) * t
         + (2.0 * p[0] - 5.0 * p[1] + 4.0 * p[2] - p[3]) * t * t
@@ -146,8 +162,21 @@ fn spline(get: &dyn Fn(usize) -> f64, n: usize, s: f64) -> f64 {
 
 /// The smooth lattice of cell-centre values `values` (n1 × n2, u fastest) over [0, len1] ×
 /// [0, len2]: about 160 nodes along the longer side for a coarse grid (at most 16 per cell),
-/// one per cell boundary for a fine one. Values stay ≥ 0 when the data are.
+/// one per cell boundary for a fine one. Values stay ≥ 0 when the data are. Linear to the
+/// border ([`Border::Linear`]).
 pub fn lattice(n1: usize, n2: usize, len1: f64, len2: f64, values: &[f64]) -> Lattice {
+    lattice_to(n1, n2, len1, len2, values, Border::Linear)
+}
+
+/// [`lattice`], going on to the border as `border` says.
+pub fn lattice_to(
+    n1: usize,
+    n2: usize,
+    len1: f64,
+    len2: f64,
+    values: &[f64],
+    border: Border,
+) -> Lattice {
     let k = (160 / n1.max(n2).max(1)).clamp(1, 16);
     let (m1, m2) = (n1 * k + 1, n2 * k + 1);
     let non_negative = values.iter().all(|&v| v >= 0.0);
@@ -156,10 +185,10 @@ pub fn lattice(n1: usize, n2: usize, len1: f64, len2: f64, values: &[f64]) -> La
     for i in 0..m1 {
         let s1 = index(i, m1, n1);
         let column: Vec<f64> = (0..n2)
-            .map(|j| spline(&|ii| values[j * n1 + ii], n1, s1))
+            .map(|j| spline(&|ii| values[j * n1 + ii], n1, s1, border))
             .collect();
         for j in 0..m2 {
-            let v = spline(&|jj| column[jj], n2, index(j, m2, n2));
+            let v = spline(&|jj| column[jj], n2, index(j, m2, n2), border);
             out[j * m1 + i] = if non_negative { v.max(0.0) } else { v };
         }
     }
@@ -261,6 +290,37 @@ mod tests {
                 .any(|&(u, v)| v.abs() < 1e-9 && (u - 0.5).abs() < 1e-6),
             "{ends:?}"
         );
+    }
+
+    /// Held to the border: the half cells beyond the outermost centres take their values
+    /// (a steep step does not carry on past the last sensor), the same field between the
+    /// inner centres.
+    #[test]
+    fn a_held_border_keeps_the_outermost_values() {
+        let (n1, n2) = (4, 1);
+        let values = [400.0, 1000.0, 1000.0, 400.0];
+        let held = lattice_to(n1, n2, 4.0, 1.0, &values, Border::Held);
+        let linear = lattice(n1, n2, 4.0, 1.0, &values);
+        for i in 0..held.m1 {
+            let (u, _) = held.uv(i as f64, 0.0);
+            if u <= 0.5 || u >= 3.5 {
+                assert!(
+                    (held.at(i, 0) - 400.0).abs() < 1e-9,
+                    "{u}: {}",
+                    held.at(i, 0)
+                );
+            } else if (1.5..=2.5).contains(&u) {
+                // Between the inner centres the end values do not enter the spline.
+                assert!((held.at(i, 0) - linear.at(i, 0)).abs() < 1e-9, "{u}");
+            }
+        }
+        // Linear, the border reads 400 − 300 = 100 (below a 250 h limit the centres exceed).
+        assert!(
+            (linear.at(0, 0) - 100.0).abs() < 1e-9,
+            "{}",
+            linear.at(0, 0)
+        );
+        assert!(march(&held, 250.0).is_empty());
     }
 
     #[test]

@@ -25,6 +25,8 @@ use crate::light::lambert::{loop_projected_solid_angle, segment_term};
 use crate::light::PolygonLight;
 use glam::DVec3;
 
+mod tile;
+
 /// Receivers per tile of a run.
 pub(super) const TILE: usize = 16;
 
@@ -193,11 +195,15 @@ pub(super) fn polygon_run(
             lit.into_iter().for_each(|i| f(i, Some(0.0)));
             continue;
         }
+        let plain = tile::PlainTile::new(occ, &src, &shaft.corners, n, &cands);
         for i in lit {
+            let fast = plain
+                .as_ref()
+                .and_then(|t| t.illuminance(occ, light, &src, points[i], n));
             let c = Candidates::Tile(&cands);
             f(
                 i,
-                illuminance_with(occ, light, &src, points[i], n, max_pieces, c),
+                fast.or_else(|| illuminance_with(occ, light, &src, points[i], n, max_pieces, c)),
             );
         }
     }
@@ -952,6 +958,9 @@ struct SunSquare {
     min_area: f64,
     /// The occluders' ε, m.
     eps: f64,
+    /// How far along the axis occluders count, m (∞ for the sun; a finite light's nearest
+    /// axial distance: occluders beyond it may lie behind the light).
+    far: f64,
 }
 
 impl SunSquare {
@@ -968,6 +977,7 @@ impl SunSquare {
             square: vec![[-r, -r], [r, -r], [r, r], [-r, r]],
             min_area: 1e-14 * 8.0 * r * r,
             eps: occ.eps,
+            far: f64::INFINITY,
         }
     }
 
@@ -984,6 +994,9 @@ impl SunSquare {
         }
         let h = |q: DVec3| (q - p).dot(self.axis);
         let mut part = clip_loop(&t.vertices(), |q| h(q) - self.eps);
+        if self.far.is_finite() {
+            part = clip_loop(&part, |q| self.far - h(q));
+        }
         // Only the part within the pyramid over twice the square matters: clipped to it, the
         // projection stays within 2 r of the axis (an occluder reaching behind p would
         // otherwise project to ~1/ε and its edges lose the disk's precision).
@@ -1093,6 +1106,44 @@ pub(super) fn sun_cover(occ: &Occluders, p: DVec3, n: DVec3, axis: DVec3, half_r
         }
         None => Cover::Partly(None),
     }
+}
+
+/// Whether the occluders hide the whole ball of centre `c` and radius `r` (m) from `p` (normal
+/// `n`; a finite light's bounding sphere): the parts of the occluders nearer along the axis
+/// to the ball's centre than its nearest point (d − r, d the centre's distance), projected
+/// from `p` as in [`sun_cover`], cover the square circumscribing the ball's cone of
+/// directions (half-angle asin(r/d)). Every ray from `p` to the ball then meets an occluder
+/// before it reaches the ball: its value is exactly 0. False where it is not shown so (or
+/// `p` is within 1.000001 r of the centre).
+pub(super) fn ball_hidden(occ: &Occluders, p: DVec3, n: DVec3, c: DVec3, r: f64) -> bool {
+    let to = c - p;
+    let d = to.length();
+    if occ.bvh.is_empty() || !(d > r * 1.000_001) || !(r >= 0.0) {
+        return false;
+    }
+    let axis = to / d;
+    let mut sq = SunSquare::new(occ, p, axis, (r / d).asin());
+    sq.far = d - r;
+    let base: Vec<DVec3> = sq
+        .square
+        .iter()
+        .map(|q| p + (axis + sq.u * q[0] + sq.v * q[1]) * sq.far)
+        .collect();
+    let planes = pyramid(p, n, &base);
+    let mut shadows: Vec<Vec<P2>> = Vec::new();
+    let mut held = false;
+    occ.bvh.for_each_in(&planes, |_, t| {
+        if held || !meets(&planes, t) {
+            return;
+        }
+        if let Some(proj) = sq.shadow(t) {
+            held = holds(&proj, &sq.square, sq.min_area);
+            shadows.push(proj);
+        }
+    });
+    held || (!shadows.is_empty()
+        && cut_separated(vec![sq.square.clone()], &shadows, sq.min_area, 256)
+            .is_some_and(|rest| rest.is_empty()))
 }
 
 /// Whether every corner of `square` lies inside the convex counter-clockwise polygon `q`,
@@ -1326,6 +1377,42 @@ mod tests {
 
     /// A square held by a triangle, one corner out, one corner on an edge (within the sliver
     /// bound), and a clockwise triangle (not held).
+    /// A ball above a ceiling is hidden from below; not with a hole in the ceiling over it, not
+    /// from beside the ceiling, and not by a ceiling beyond the ball; a ball hidden by two
+    /// panels only together (their union covers its cone, neither alone).
+    #[test]
+    fn ball_hidden_only_where_its_whole_cone_is_covered() {
+        let quad = |x0: f64, x1: f64, y0: f64, y1: f64, z: f64| {
+            let (a, b) = (DVec3::new(x0, y0, z), DVec3::new(x1, y0, z));
+            let (c, d) = (DVec3::new(x1, y1, z), DVec3::new(x0, y1, z));
+            vec![Triangle::new(a, b, c), Triangle::new(a, c, d)]
+        };
+        let (p, n) = (DVec3::new(0.0, 0.0, 0.0), DVec3::Z);
+        let ball = (DVec3::new(0.3, 0.2, 3.5), 0.25);
+        let hidden = |tris: Vec<Triangle>, p: DVec3| {
+            ball_hidden(&Occluders::new(tris), p, n, ball.0, ball.1)
+        };
+        let ceiling = quad(-5.0, 5.0, -5.0, 5.0, 3.0);
+        assert!(hidden(ceiling.clone(), p));
+        // From beside the ceiling, above its plane (beyond its edge, seeing the ball past it).
+        assert!(!hidden(ceiling.clone(), DVec3::new(7.0, 0.0, 3.2)));
+        // A hole over the ball: the ceiling as four panels round a 0.2 m square.
+        let mut holed = quad(-5.0, 0.2, -5.0, 5.0, 3.0);
+        holed.extend(quad(0.4, 5.0, -5.0, 5.0, 3.0));
+        holed.extend(quad(0.2, 0.4, -5.0, 0.1, 3.0));
+        holed.extend(quad(0.2, 0.4, 0.3, 5.0, 3.0));
+        assert!(!hidden(holed.clone(), p));
+        // The hole closed by a panel under it: hidden by the union only.
+        let mut closed = holed;
+        closed.extend(quad(0.15, 0.45, 0.05, 0.35, 2.9));
+        assert!(hidden(closed, p));
+        // A ceiling above the ball hides nothing of it.
+        assert!(!hidden(quad(-5.0, 5.0, -5.0, 5.0, 4.0), p));
+        // A plate through the ball (nearer than its centre, not than its near side): only
+        // its part in front of the ball counts, and that covers nothing.
+        assert!(!hidden(quad(-5.0, 5.0, -5.0, 5.0, 3.4), p));
+    }
+
     #[test]
     fn holds_the_square_only_inside() {
         let sq: Vec<P2> = vec![[-1.0, -1.0], [1.0, -1.0], [1.0, 1.0], [-1.0, 1.0]];

@@ -7,8 +7,10 @@
 //! (neighbouring strata paired, Σ_pairs (e_a − e_b)², Cochran §5A.12), which is conservative.
 //! Samples about double from 64 until the standard error is within the tolerance of the
 //! value, or the sample limit is reached. A receiver none of whose N samples sees the source
-//! reports the error E₀/N, not 0: a small visible part may have been missed (the sky, whose
-//! openings are often small, is not sampled but integrated exactly, see `sky`).
+//! is exact (0) where the occluders are shown to hide the source's bounding sphere whole
+//! (`exact::ball_hidden`); otherwise it reports the error E₀/N, not 0: a small visible part
+//! may have been missed (the sky, whose openings are often small, is not sampled but
+//! integrated exactly, see `sky`).
 
 use super::exact::Cover;
 use super::{pyramid, Evaluation, Occluders, ShadowOptions};
@@ -101,6 +103,14 @@ fn has_candidates(occ: &Occluders, bvh: &Bvh, light: &dyn Light, p: DVec3, n: DV
     let mut any = false;
     bvh.for_each_in(&planes, |_, _| any = true);
     any
+}
+
+/// Whether the opaque occluders hide the whole of `light` from `p` (normal `n`): its bounding
+/// sphere shown hidden ([`super::exact::ball_hidden`]); false for a light without one.
+fn hidden(occ: &Occluders, light: &dyn Light, p: DVec3, n: DVec3) -> bool {
+    light
+        .bounding_sphere()
+        .is_some_and(|(c, r)| super::exact::ball_hidden(occ, p, n, c, r))
 }
 
 fn error_ok(error: f64, value: f64, tolerance: f64) -> bool {
@@ -210,6 +220,13 @@ pub(super) fn illuminance(
         // then the resolution of the samples, E₀/N, not 0 (the 95 % upper bound of the
         // visible fraction is 3/N, the "rule of three").
         let done = error_ok(unoccluded * se, value, opt.tolerance) || (value == 0.0 && se == 0.0);
+        if value == 0.0 && se == 0.0 && hidden(occ, light, p, n) {
+            // Shown wholly hidden (exact): not the samples' resolution.
+            return Evaluation {
+                value: 0.0,
+                error: None,
+            };
+        }
         if done || samples.len() >= opt.max_samples {
             let floor = if value > 0.0 {
                 0.0
@@ -223,5 +240,45 @@ pub(super) fn illuminance(
         }
         // About double the samples, k even so that strata pair up.
         k = (((2 * samples.len()) as f64).sqrt() / 2.0).ceil() as usize * 2;
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::geometry::bvh::Triangle;
+    use crate::light::SphereLight;
+
+    /// A sphere above a ceiling, seen by no sample from below: exact 0 (no E₀/N error),
+    /// in the 64 samples it took; beside a hole in the ceiling its value is sampled as before.
+    #[test]
+    fn a_wholly_hidden_sphere_is_exact() {
+        let light = SphereLight {
+            center: DVec3::new(0.0, 0.0, 3.5),
+            radius: 0.2,
+            luminance: 1.0e6,
+        };
+        let panel = |x0: f64, x1: f64| {
+            let (a, b) = (DVec3::new(x0, -5.0, 3.0), DVec3::new(x1, -5.0, 3.0));
+            let (c, d) = (DVec3::new(x1, 5.0, 3.0), DVec3::new(x0, 5.0, 3.0));
+            vec![Triangle::new(a, b, c), Triangle::new(a, c, d)]
+        };
+        let opt = ShadowOptions::default();
+        let (p, n) = (DVec3::ZERO, DVec3::Z);
+        let e0 = light.illuminance(p, n);
+        assert!(e0 > 0.0);
+        let closed = Occluders::new(panel(-5.0, 5.0));
+        let e = illuminance(&closed, &light, p, n, e0, &opt);
+        assert_eq!((e.value, e.error), (0.0, None));
+        // A 1 cm slit at x = 0.3 m, off the sphere's cone from p: hidden all the same; from
+        // under the slit (seeing the sphere through it at a grazing angle) it is not shown so.
+        let mut slit = panel(-5.0, 0.3);
+        slit.extend(panel(0.31, 5.0));
+        let slit = Occluders::new(slit);
+        let e = illuminance(&slit, &light, p, n, e0, &opt);
+        assert_eq!((e.value, e.error), (0.0, None));
+        let q = DVec3::new(2.135, 0.0, 0.0);
+        let e = illuminance(&slit, &light, q, n, light.illuminance(q, n), &opt);
+        assert!(e.error.is_some(), "{e:?}");
     }
 }

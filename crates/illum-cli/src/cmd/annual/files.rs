@@ -40,25 +40,42 @@ const MAPS: [MapSpec; 3] = [
 /// The legend entry of the maps' excluded cells.
 const EXCLUDED: &str = "excluded sensors (inside solids or off the floor)";
 
-/// A map's fixed colour scale (top, and the note stating it): 0–100 % for DA and UDI, 0 to
-/// the weather's `occupied` hours for the ASE hours (the most a sensor can have; those of
-/// a year, or of the part of one the file covers when it has fewer than 8760 `hours`).
-fn map_scale(unit: &str, occupied: usize, hours: usize) -> (f64, String) {
+/// A map's fixed colour scale (top, and the note stating it): 0–100 % for DA and UDI; for the
+/// ASE hours 0 to four times the ASE limit `ase_hours` (250 h: 0–1000 h, so that the hours
+/// about the limit, which decide the metric, take a quarter of the colours; more hours take
+/// the top colour), or 0 to the weather's `occupied` hours where those are fewer (the most a
+/// sensor can have; those of a year, or of the part of one the file covers when it has fewer
+/// than 8760 `hours`) or the limit is 0.
+fn map_scale(unit: &str, occupied: usize, hours: usize, ase_hours: f64) -> (f64, String) {
     if unit == "%" {
-        (100.0, "colour scale fixed at 0–100 %".into())
-    } else {
-        let top = occupied.max(1);
-        let of = if partial_year(hours).is_empty() {
-            "the year".to_string()
-        } else {
-            "the weather file, a partial year".to_string()
-        };
-        (
-            top as f64,
-            format!("colour scale fixed at 0–{top} h (the occupied hours of {of})"),
-        )
+        return (100.0, "colour scale fixed at 0–100 %".into());
     }
+    let near = ASE_SCALE * ase_hours;
+    if ase_hours > 0.0 && near < occupied as f64 {
+        return (
+            near,
+            format!(
+                "colour scale fixed at 0–{} h ({} × the ASE limit of {} h; more hours take the top colour)",
+                fixed(near, 0),
+                fixed(ASE_SCALE, 0),
+                fixed(ase_hours, 0)
+            ),
+        );
+    }
+    let top = occupied.max(1);
+    let of = if partial_year(hours).is_empty() {
+        "the year".to_string()
+    } else {
+        "the weather file, a partial year".to_string()
+    };
+    (
+        top as f64,
+        format!("colour scale fixed at 0–{top} h (the occupied hours of {of})"),
+    )
 }
+
+/// The ASE map's colour scale in multiples of the ASE limit ([`map_scale`]).
+const ASE_SCALE: f64 = 4.0;
 
 /// The maps' first note line for a weather file of fewer than a year's `hours`.
 fn partial_note(hours: usize) -> String {
@@ -371,7 +388,12 @@ pub fn write_out(
                     group.excluded.clone()
                 };
                 let w = &results.weather;
-                let (top, mut note) = map_scale(u, w.occupied_hours, w.hours);
+                let (top, mut note) = map_scale(
+                    u,
+                    w.occupied_hours,
+                    w.hours,
+                    results.options.metrics.ase_hours,
+                );
                 let o_m = &results.options.metrics;
                 let reachable = o_m.ase_hours < top && results.ase_reachable;
                 let what = map_title(

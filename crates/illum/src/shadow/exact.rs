@@ -1118,7 +1118,8 @@ pub(super) fn sun_cover(occ: &Occluders, p: DVec3, n: DVec3, axis: DVec3, half_r
 pub(super) fn ball_hidden(occ: &Occluders, p: DVec3, n: DVec3, c: DVec3, r: f64) -> bool {
     let to = c - p;
     let d = to.length();
-    if occ.bvh.is_empty() || !(d > r * 1.000_001) || !(r >= 0.0) {
+    let outside = d > r * 1.000_001 && r >= 0.0;
+    if occ.bvh.is_empty() || !outside {
         return false;
     }
     let axis = to / d;

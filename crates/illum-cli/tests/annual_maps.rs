@@ -37,6 +37,13 @@ fn the_example_maps_have_fixed_scales() {
     for m in ["da", "udi", "ase"] {
         let svg = read(out.join(format!("workplane_{m}.svg")));
         assert!(svg.contains("white outlines edged black: surfaces"), "{m}");
+        // The example's LM-83 blinds: DA and UDI with them, ASE without.
+        let blinds = if m == "ase" {
+            "without the blinds (LM-83: ASE is the unshaded room&apos;s)".to_string()
+        } else {
+            "with the LM-83 blinds (τ 0.2): closed in 2314 of 3650 occupied hours".to_string()
+        };
+        assert!(svg.contains(&blinds), "{m}: no '{blinds}'");
         assert!(
             !svg.contains("hatched grey cells"),
             "{m}: nothing is excluded"

@@ -987,6 +987,11 @@ fn mark_on_legend(
         .map(|&t| y_of(t) + 5.0)
         .min_by(|a, b| (a - ly).abs().total_cmp(&(b - ly).abs()))
     {
+        if (near - ly).abs() < 0.5 {
+            // On a tick: its label names the level already (a second one moved off it would
+            // seem to point elsewhere); the note says what the dashes mean.
+            return;
+        }
         if (near - ly).abs() < 16.0 {
             ly = if ly < near { near - 16.0 } else { near + 16.0 };
         }
@@ -1311,6 +1316,19 @@ mod tests {
         };
         let svg = false_colour_fixed_svg(&f, "t", "h", &[], &plain).unwrap();
         assert!(!svg.contains(EXCLUDED_PATTERN) && !svg.contains("9 5") && !svg.contains("250 h"));
+        // A mark on a tick of the colour bar (200 of 0, 200, … 1000): the tick's label stands
+        // for it, no second label moved off it; the dashes across the bar are still drawn.
+        let on_tick = FixedScale {
+            mark: Some(Mark {
+                level: 200.0,
+                label: "200 h",
+                note: "on a tick",
+            }),
+            ..plain
+        };
+        let svg = false_colour_fixed_svg(&f, "t", "h", &[], &on_tick).unwrap();
+        assert!(svg.contains(">200</text>") && !svg.contains(">200 h</text>"));
+        assert!(svg.contains("stroke-dasharray=\"4 2\""));
     }
 
     /// A long, narrow grid (0.1 × 1000 m) gets a picture of bounded height: its PNG

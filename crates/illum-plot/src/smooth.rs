@@ -126,7 +126,9 @@ pub enum Border {
     /// off towards walls).
     Linear,
     /// Held at the outermost centre's value (a sensor metric, whose steep steps a linear
-    /// trend would carry past the last sensor: the ASE map's limit line).
+    /// trend would carry past the last sensor: the ASE map's limit line); the spline's ghost
+    /// point beyond the last centre is that value too, which eases the curve between the two
+    /// outermost centres.
     Held,
 }
 

@@ -1376,8 +1376,6 @@ mod tests {
         );
     }
 
-    /// A square held by a triangle, one corner out, one corner on an edge (within the sliver
-    /// bound), and a clockwise triangle (not held).
     /// A ball above a ceiling is hidden from below; not with a hole in the ceiling over it, not
     /// from beside the ceiling, and not by a ceiling beyond the ball; a ball hidden by two
     /// panels only together (their union covers its cone, neither alone).
@@ -1414,6 +1412,8 @@ mod tests {
         assert!(!hidden(quad(-5.0, 5.0, -5.0, 5.0, 3.4), p));
     }
 
+    /// A square held by a triangle, one corner out, one corner on an edge (within the sliver
+    /// bound), and a clockwise triangle (not held).
     #[test]
     fn holds_the_square_only_inside() {
         let sq: Vec<P2> = vec![[-1.0, -1.0], [1.0, -1.0], [1.0, 1.0], [-1.0, 1.0]];

@@ -33,6 +33,16 @@ impl SplitMix {
     }
 }
 
+/// `planes` from [`pyramid`] with its last plane, the receiver's horizon, raised by ε (m): a
+/// shadow ray starts ε above the receiver and goes up, so a triangle wholly below that (the
+/// floor a grid lies on) cannot block it and is no candidate.
+fn above_surface(mut planes: Vec<(DVec3, f64)>, eps: f64) -> Vec<(DVec3, f64)> {
+    if let Some(horizon) = planes.last_mut() {
+        horizon.1 -= eps;
+    }
+    planes
+}
+
 /// Whether any occluder may lie in the cone of directions from `p` about the unit vector
 /// `axis` with half-angle `half_angle_rad` (< 90°): the BVH against the square pyramid
 /// circumscribing the cone, cut beyond all the geometry (conservative).
@@ -63,7 +73,7 @@ fn cone_has_candidates(
         q - (u + v) * half,
         q + (u - v) * half,
     ];
-    let planes = pyramid(p, n, &base);
+    let planes = above_surface(pyramid(p, n, &base), occ.eps);
     let mut any = false;
     bvh.for_each_in(&planes, |_, _| any = true);
     any
@@ -99,7 +109,7 @@ fn has_candidates(occ: &Occluders, bvh: &Bvh, light: &dyn Light, p: DVec3, n: DV
         q - (u + v) * half,
         q + (u - v) * half,
     ];
-    let planes = pyramid(p, n, &base);
+    let planes = above_surface(pyramid(p, n, &base), occ.eps);
     let mut any = false;
     bvh.for_each_in(&planes, |_, _| any = true);
     any
@@ -270,15 +280,29 @@ mod tests {
         let closed = Occluders::new(panel(-5.0, 5.0));
         let e = illuminance(&closed, &light, p, n, e0, &opt);
         assert_eq!((e.value, e.error), (0.0, None));
-        // A 1 cm slit at x = 0.3 m, off the sphere's cone from p: hidden all the same; from
-        // under the slit (seeing the sphere through it at a grazing angle) it is not shown so.
+        // A 1 cm slit at x = 0.3 m, off the sphere's cone from p: hidden all the same.
         let mut slit = panel(-5.0, 0.3);
         slit.extend(panel(0.31, 5.0));
         let slit = Occluders::new(slit);
         let e = illuminance(&slit, &light, p, n, e0, &opt);
         assert_eq!((e.value, e.error), (0.0, None));
-        let q = DVec3::new(2.135, 0.0, 0.0);
-        let e = illuminance(&slit, &light, q, n, light.illuminance(q, n), &opt);
-        assert!(e.error.is_some(), "{e:?}");
+        // A 10 µm slit across the cone from p, which none of the first samples sees through:
+        // not shown hidden, so the samples' resolution E₀/N is reported, not an exact 0.
+        let mut slit = panel(-5.0, 0.0);
+        slit.extend(panel(1e-5, 5.0));
+        let e = illuminance(&Occluders::new(slit), &light, p, n, e0, &opt);
+        assert_eq!(e.value, 0.0, "no sample sees through");
+        assert!(e.error.is_some_and(|s| s > 0.0), "{e:?}");
+        // A receiver lying on the floor: the floor is no candidate, the value exact; a floor
+        // a millimetre above it (a sheet over the receiver) hides the sphere.
+        let floor = |z: f64| {
+            let (a, b) = (DVec3::new(-5.0, -5.0, z), DVec3::new(5.0, -5.0, z));
+            let (c, d) = (DVec3::new(5.0, 5.0, z), DVec3::new(-5.0, 5.0, z));
+            Occluders::new(vec![Triangle::new(a, b, c), Triangle::new(a, c, d)])
+        };
+        let e = illuminance(&floor(0.0), &light, p, n, e0, &opt);
+        assert_eq!((e.value, e.error), (e0, None));
+        let e = illuminance(&floor(1e-3), &light, p, n, e0, &opt);
+        assert_eq!((e.value, e.error), (0.0, None));
     }
 }

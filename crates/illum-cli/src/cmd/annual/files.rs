@@ -45,7 +45,7 @@ const EXCLUDED: &str = "excluded sensors (inside solids or off the floor)";
 /// about the limit, which decide the metric, take a quarter of the colours; more hours take
 /// the top colour), or 0 to the weather's `occupied` hours where those are fewer (the most a
 /// sensor can have; those of a year, or of the part of one the file covers when it has fewer
-/// than 8760 `hours`) or the limit is 0.
+/// than 8760 `hours`).
 fn map_scale(unit: &str, occupied: usize, hours: usize, ase_hours: f64) -> (f64, String) {
     if unit == "%" {
         return (100.0, "colour scale fixed at 0–100 %".into());
@@ -56,9 +56,9 @@ fn map_scale(unit: &str, occupied: usize, hours: usize, ase_hours: f64) -> (f64,
             near,
             format!(
                 "colour scale fixed at 0–{} h ({} × the ASE limit of {} h; more hours take the top colour)",
-                fixed(near, 0),
-                fixed(ASE_SCALE, 0),
-                fixed(ase_hours, 0)
+                format_number(near),
+                format_number(ASE_SCALE),
+                format_number(ase_hours)
             ),
         );
     }
@@ -76,6 +76,23 @@ fn map_scale(unit: &str, occupied: usize, hours: usize, ase_hours: f64) -> (f64,
 
 /// The ASE map's colour scale in multiples of the ASE limit ([`map_scale`]).
 const ASE_SCALE: f64 = 4.0;
+
+/// The maps' note of the shading rule, when the scene has one: the DA and UDI maps are with
+/// the blinds (closed, at τ, in `shaded` of the occupied hours), the ASE map without them
+/// (LM-83's ASE counts the direct sun on the unshaded room).
+fn shading_note(suffix: &str, results: &AnnualResults, shaded: usize) -> Option<String> {
+    let s = results.options.shading.as_ref()?;
+    Some(if suffix == "ase" {
+        "without the blinds (LM-83: ASE is the unshaded room's)".to_string()
+    } else {
+        format!(
+            "with the LM-83 blinds (τ {}): closed in {} of {} occupied hours",
+            format_number(s.transmittance),
+            shaded,
+            results.weather.occupied_hours
+        )
+    })
+}
 
 /// The maps' first note line for a weather file of fewer than a year's `hours`.
 fn partial_note(hours: usize) -> String {
@@ -355,7 +372,9 @@ pub fn write_out(
                 .iter()
                 .map(|q| (&q.name, vec![q.metrics.clone()], Vec::new())),
         );
-    for ((group, (name, metrics, excluded)), base) in p.groups().iter().zip(per_group).zip(&bases) {
+    for (k, ((group, (name, metrics, excluded)), base)) in
+        p.groups().iter().zip(per_group).zip(&bases).enumerate()
+    {
         let sensors = &p.sensors()[group.sensors.clone()];
         files.push((
             format!("{base}_annual.csv"),
@@ -407,6 +426,10 @@ pub fn write_out(
                 let mark = (suffix == "ase" && reachable).then(|| ase_mark(shown, o_m));
                 if suffix == "ase" && !reachable {
                     note = unreachable_note(&note, o_m, top, unit);
+                }
+                let shaded = results.grids.get(k).map_or(0, |r| r.shaded_hours);
+                if let Some(line) = shading_note(suffix, results, shaded) {
+                    note = format!("{line}\n{note}");
                 }
                 if !partial_year(w.hours).is_empty() {
                     note = format!("{}\n{note}", partial_note(w.hours));

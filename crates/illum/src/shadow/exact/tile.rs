@@ -55,8 +55,9 @@ enum Kind {
 /// The occluders of a plain tile and what the projection from a receiver needs.
 pub(super) struct PlainTile {
     shapes: Vec<Shape>,
-    /// Per shape, its vertices' coordinates (q − o)·x, (q − o)·y and q·ms (m; o the source's
-    /// origin, x and y its axes, ms its unit normal towards the tile).
+    /// Per shape, its vertices' coordinates (q − o)·x, (q − o)·y and (q − o)·ms (m; o the
+    /// source's origin, x and y its axes, ms its unit normal towards the tile: relative to o,
+    /// so that far from the scene's origin no digits are lost to cancellation).
     coords: Vec<[[f64; 3]; 4]>,
     ms: DVec3,
 }
@@ -93,6 +94,10 @@ impl PlainTile {
             return None;
         }
         let mut shapes = shapes(occ, cands);
+        // A floor the receivers lie on, a ceiling the source is set in: wholly outside the
+        // slab between every receiver and the source's plane, clipped away whole by the
+        // general path (nothing cast).
+        shapes.retain(|s| !outside_slab(&s.v[..s.len], corners, &sides, ms));
         if !shapes.iter().all(|s| {
             s.v[..s.len]
                 .iter()
@@ -112,7 +117,7 @@ impl PlainTile {
             .map(|s| {
                 std::array::from_fn(|k| {
                     let d = s.v[k] - src.o;
-                    [d.dot(src.frame.x), d.dot(src.frame.y), s.v[k].dot(ms)]
+                    [d.dot(src.frame.x), d.dot(src.frame.y), d.dot(ms)]
                 })
             })
             .collect();
@@ -137,7 +142,7 @@ impl PlainTile {
         let at = Receiver {
             x: d.dot(src.frame.x),
             y: d.dot(src.frame.y),
-            m: p.dot(self.ms),
+            m: d.dot(self.ms),
             h_plane: side.abs(),
         };
         WORK.with(|w| {
@@ -348,6 +353,21 @@ fn between(q: DVec3, corners: &[DVec3], sides: &[f64], ms: DVec3) -> bool {
     })
 }
 
+/// Whether the vertices `vs` lie, seen from every corner, all behind the general path's near
+/// bound (10⁻⁹ of the way to the source's plane, by half that) or all beyond its far bound
+/// (short of the plane by 10⁻¹², here by 10⁻¹³ of the way): that path then clips the shape
+/// away whole at every receiver in the box (affine again), and it casts nothing.
+fn outside_slab(vs: &[DVec3], corners: &[DVec3], sides: &[f64], ms: DVec3) -> bool {
+    let at_all = |f: &dyn Fn(f64, f64) -> bool| {
+        corners
+            .iter()
+            .zip(sides)
+            .all(|(&c, &side)| vs.iter().all(|&q| f((q - c).dot(ms), side.abs())))
+    };
+    at_all(&|h, h_plane| h <= 0.5e-9 * h_plane)
+        || at_all(&|h, h_plane| h >= h_plane * (1.0 - 1e-13))
+}
+
 /// Whether triangle `t`'s plane stays farther than ε from every receiver in the box (all its
 /// corners on one side, by twice ε).
 fn never_edge_on(occ: &Occluders, id: u32, t: &Triangle, corners: &[DVec3]) -> bool {
@@ -405,13 +425,39 @@ mod tests {
         (plain, compared)
     }
 
-    /// On shadow100 nearly every tile is plain, and its receivers' values are the general
-    /// path's within 10⁻¹² relative.
+    /// On shadow100 every tile is plain, and its receivers' values are the general path's
+    /// within 10⁻¹² relative; so too with a floor under the receivers and a ceiling round the
+    /// panel (both outside every receiver's slab, they cast nothing).
     #[test]
     fn shadow100_tiles_are_plain_and_agree() {
         let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
             .join("../../bench/scenes/shadow100.toml");
-        let scene = crate::scene::load(&path).unwrap();
+        let text = std::fs::read_to_string(&path).unwrap();
+        let room = [
+            ("floor", [-1.0, -1.0, 5.0, 5.0, 0.0]),
+            ("ceiling west", [-1.0, -1.0, 1.4, 5.0, 3.0]),
+            ("ceiling east", [2.6, -1.0, 5.0, 5.0, 3.0]),
+            ("ceiling south", [1.4, -1.0, 2.6, 1.4, 3.0]),
+            ("ceiling north", [1.4, 2.6, 2.6, 5.0, 3.0]),
+        ];
+        let surfaces: String = room
+            .iter()
+            .map(|(name, [x0, y0, x1, y1, z])| {
+                format!(
+                    "[[surface]]\nname = \"{name}\"\nvertices = [[{x0}, {y0}, {z}], [{x1}, {y0}, {z}], [{x1}, {y1}, {z}], [{x0}, {y1}, {z}]]\n\n"
+                )
+            })
+            .collect();
+        let dir = path.parent().unwrap();
+        let room_text = text.replace("[[grid]]", &format!("{surfaces}[[grid]]"));
+        for (text, count) in [(text, 100), (room_text, 105)] {
+            let scene = crate::scene::parse(&text, &path, dir).unwrap();
+            assert_eq!(scene.surfaces.len(), count);
+            plain_everywhere(&scene);
+        }
+    }
+
+    fn plain_everywhere(scene: &crate::scene::Scene) {
         let occ = scene.occluders().expect("the scene has occluders");
         let light = scene.lights[0].light.as_polygon().expect("a polygon light");
         let g = &scene.grids[0];
@@ -474,7 +520,9 @@ mod tests {
         // A wall in the plane x = that of a receiver, which sees it edge-on (it casts nothing
         // there, as receiver by receiver), the others one side or the other: plain, and the
         // same values.
-        let x = row[7].x;
+        // Off the receiver's plane by 0.3 nm (within ε, not exactly in it: an exact one would
+        // project to no area and be dropped as a sliver anyway).
+        let x = row[7].x + 3e-10;
         let (a, b) = (DVec3::new(x, 0.3, 0.5), DVec3::new(x, 0.8, 0.5));
         let (c, d) = (DVec3::new(x, 0.8, 1.5), DVec3::new(x, 0.3, 1.5));
         let occ = Occluders::new(vec![Triangle::new(a, b, c), Triangle::new(a, c, d)]);

@@ -370,3 +370,35 @@ fn a_cylindrical_grid_without_horizontal_light_says_so() {
         "{out}"
     );
 }
+
+/// A one-sided rectangle emitting up, above the only grid: it lights nothing, and says so
+/// with the way to turn it over (it was silent: its light simply missing); turned over, or
+/// two-sided, it is not warned of.
+#[test]
+fn a_rectangle_emitting_away_from_every_grid_is_warned_of() {
+    let panel = |edges: &str, extra: &str| {
+        format!(
+            "[scene]\nname = \"panel\"\n\n[[light]]\nname = \"panel\"\ntype = \"rectangle\"\ncorner = [1.0, 1.0, 2.5]\n{edges}\nluminance_cd_m2 = 1000.0\n{extra}\n\n[[light]]\nname = \"lamp\"\ntype = \"point\"\nposition = [2.0, 2.0, 2.5]\nintensity_cd = 100.0\n\n[[grid]]\nname = \"floor\"\ncorner = [0.0, 0.0, 0.0]\nedge1 = [4.0, 0.0, 0.0]\nedge2 = [0.0, 4.0, 0.0]\npoints = [4, 4]\n"
+        )
+    };
+    let up = "edge1 = [1.0, 0.0, 0.0]\nedge2 = [0.0, 1.0, 0.0]";
+    let down = "edge1 = [0.0, 1.0, 0.0]\nedge2 = [1.0, 0.0, 0.0]";
+    let run = |tag: &str, text_: &str| {
+        let s = scene_file(tag, "panel.toml", text_);
+        let o = illum(&["calc", &text(&s), "--quiet"]);
+        assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+        stderr(&o)
+    };
+    let e = run("panel_up", &panel(up, ""));
+    assert!(
+        e.contains("panel lights nothing: it emits from one face, towards [0, 0, 1], and every grid and point lies behind it; if it should light them, turn it over (a rectangle: swap edge1 and edge2"),
+        "{e}"
+    );
+    for (tag, edges, extra) in [
+        ("panel_down", down, ""),
+        ("panel_two", up, "two_sided = true"),
+    ] {
+        let e = run(tag, &panel(edges, extra));
+        assert!(!e.contains("lights nothing"), "{tag}: {e}");
+    }
+}

@@ -594,6 +594,38 @@ fn reached(names: &[(&str, Reach)], pick: Reach) -> (String, usize) {
     (text, all.len())
 }
 
+/// One-sided planar lights (`rectangle`, `polygon`) with every grid and point behind their
+/// emitting face: they light nothing, silently (a rectangle's edge1 and edge2 swapped, a
+/// polygon's vertices in the wrong order). Receivers in the light's plane count as neither.
+pub(super) fn backward_light_warnings(scene: &Scene) -> Vec<String> {
+    let receivers = labelled_receivers(scene);
+    let mut out = Vec::new();
+    for l in &scene.lights {
+        let Some(poly) = l.light.as_polygon().filter(|q| !q.emission.two_sided) else {
+            continue;
+        };
+        let (o, m) = (poly.polygon().vertices()[0], poly.polygon().normal());
+        let sides = || {
+            receivers
+                .iter()
+                .flat_map(|(_, qs)| qs.iter())
+                .map(|q| (q.position - o).dot(m))
+        };
+        let behind = sides().any(|d| d < 0.0);
+        if !behind || sides().any(|d| d > 0.0) {
+            continue;
+        }
+        out.push(format!(
+            "{} lights nothing: it emits from one face, towards [{}, {}, {}], and every grid and point lies behind it; if it should light them, turn it over (a rectangle: swap edge1 and edge2; a polygon: its vertices in the other order) or set two_sided = true",
+            l.name,
+            format_number(m.x),
+            format_number(m.y),
+            format_number(m.z)
+        ));
+    }
+    out
+}
+
 /// Lights that light no sampled receiver because the surfaces hide them from every receiver
 /// that faces them (a luminaire above the ceiling, behind a wall): point-like lights by their
 /// one shadow ray, extended ones when each of 9 samples over them is hidden (a sphere above

@@ -102,6 +102,7 @@ impl Prepared {
         warnings.extend(checks::light_on_face_warnings(scene));
         warnings.extend(checks::light_through_face_warnings(scene));
         warnings.extend(checks::daylight_factor_warnings(scene));
+        warnings.extend(checks::backward_light_warnings(scene));
         let occluders = scene.occluders();
         if let Some(occ) = &occluders {
             warnings.extend(checks::hidden_light_warnings(scene, occ));

@@ -1,6 +1,7 @@
 //! Exact soft shadows by tiles of receivers (`Occluders::illuminance_run`) against the same
 //! computation receiver by receiver (`Occluders::illuminance`): within 10⁻¹² relative on
-//! shadow100 and on random occluder scenes; a fully occluded tile gives 0 and a scene with no occluder in the
+//! shadow100 and on random occluder scenes (or 10⁻¹⁴ of the unshadowed value where little of
+//! the source is lit); a fully occluded tile gives 0 and a scene with no occluder in the
 //! way the unshadowed closed form; the sun through a skylight exact in its patch, under the
 //! roof and in its penumbra.
 
@@ -183,11 +184,15 @@ proptest! {
         let occ = Occluders::new(random_quads(seed, count));
         let n = DVec3::new(tilt, 0.0, 1.0).normalize();
         let row: Vec<DVec3> = (0..50).map(|i| DVec3::new(-0.3 + 0.033 * i as f64, y, 0.0)).collect();
-        for (run, point) in both(&occ, &light, &row, n) {
+        for (e0, run, point) in lit(&occ, &light, &row, n) {
             prop_assert!(run.error.is_none());
+            // Within 10⁻¹² relative, or 10⁻¹⁴ of the unshadowed value where the lit part is a
+            // sliver of the source: both are sums of boundary terms of the unshadowed value's
+            // size, their rounding of that size (a lit part of 10⁻⁴ of the source, the seed
+            // kept in shadow_tiles.proptest-regressions: 2 × 10⁻¹² of itself).
             let d = (run.value - point.value).abs();
-            prop_assert!(d <= 1e-12 * point.value.abs().max(1e-300) || d == 0.0,
-                         "tile {} vs receiver {}", run.value, point.value);
+            prop_assert!(d <= 1e-12 * point.value.abs() || d <= 1e-14 * e0 || d == 0.0,
+                         "tile {} vs receiver {} (unshadowed {e0})", run.value, point.value);
         }
     }
 }

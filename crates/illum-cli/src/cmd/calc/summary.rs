@@ -294,11 +294,17 @@ fn shadows(t: &mut String, sh: &Shadows) {
         sh.triangles, sh.exact_receivers
     );
     if sh.sampled_receivers > 0 {
+        // Two decimals, or two digits where that would read 0.00 (a 1.5e-5 error, 1.5e-3 %).
+        let pct = 100.0 * sh.max_relative_error;
+        let shown = if pct > 0.0 && pct < 0.005 {
+            format!("{pct:.1e}")
+        } else {
+            format!("{pct:.2}")
+        };
         let _ = write!(
             t,
-            ", {} sampled (largest standard error {:.2} %)",
-            sh.sampled_receivers,
-            100.0 * sh.max_relative_error
+            ", {} sampled (largest standard error {shown} %)",
+            sh.sampled_receivers
         );
     }
     t.push('\n');
@@ -375,5 +381,34 @@ fn surfaces(t: &mut String, surfaces: &[illum::calc::SurfaceResult]) {
             m[k],
             l[k]
         );
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The largest standard error with two decimals, or two digits where two decimals would
+    /// read 0.00 %.
+    #[test]
+    fn a_tiny_standard_error_is_not_printed_as_zero() {
+        let line = |e: f64| {
+            let mut t = String::new();
+            let sh = Shadows {
+                triangles: 2,
+                exact_receivers: 10,
+                sampled_receivers: 54,
+                max_relative_error: e,
+            };
+            shadows(&mut t, &sh);
+            t
+        };
+        assert!(
+            line(1.5e-5).contains("(largest standard error 1.5e-3 %)"),
+            "{}",
+            line(1.5e-5)
+        );
+        assert!(line(0.0771).contains("(largest standard error 7.71 %)"));
+        assert!(line(0.0).contains("(largest standard error 0.00 %)"));
     }
 }

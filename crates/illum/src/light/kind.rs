@@ -76,10 +76,19 @@ impl fmt::Display for LightKind {
 
 /// A name that is no [`LightKind`].
 #[derive(Clone, Debug, PartialEq, Eq, thiserror::Error)]
-#[error("unknown light type '{name}': expected one of {}", LightKind::ALL.iter().map(|k| k.name()).collect::<Vec<_>>().join(", "))]
+#[error("unknown light type '{name}'{}: expected one of {}", did_you_mean(.name), LightKind::ALL.iter().map(|k| k.name()).collect::<Vec<_>>().join(", "))]
 pub struct UnknownLightKind {
     /// The name given.
     pub name: String,
+}
+
+/// " (did you mean 'rectangle'?)" for the type `name` most probably meant, as the scene's
+/// keys are hinted, or nothing.
+fn did_you_mean(name: &str) -> String {
+    let names: Vec<&str> = LightKind::ALL.iter().map(|k| k.name()).collect();
+    crate::scene::value::suggest(name, &names)
+        .map(|k| format!(" (did you mean '{k}'?)"))
+        .unwrap_or_default()
 }
 
 impl FromStr for LightKind {
@@ -110,8 +119,18 @@ mod tests {
             assert_eq!(back, k);
         }
         let e = "Point".parse::<LightKind>().unwrap_err();
-        assert!(e
-            .to_string()
-            .starts_with("unknown light type 'Point': expected one of point, spot"));
+        assert!(e.to_string().starts_with(
+            "unknown light type 'Point' (did you mean 'point'?): expected one of point, spot"
+        ));
+        let e = "rectangel".parse::<LightKind>().unwrap_err().to_string();
+        assert!(
+            e.starts_with("unknown light type 'rectangel' (did you mean 'rectangle'?)"),
+            "{e}"
+        );
+        let e = "laser".parse::<LightKind>().unwrap_err().to_string();
+        assert!(
+            e.starts_with("unknown light type 'laser': expected one of"),
+            "{e}"
+        );
     }
 }

@@ -20,7 +20,7 @@ mod room;
 pub use room::FloorArea;
 pub use room::{PlanOpening, RoomPlan};
 mod spectral;
-mod value;
+pub(crate) mod value;
 mod viewpoint;
 
 pub use annual::ANNUAL_KEYS;

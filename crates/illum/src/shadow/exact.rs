@@ -616,6 +616,12 @@ fn hinge_shadow(
     }
     out.clear();
     out.extend(q.iter().map(|&v| src.to2(p + (v - p) * (h_plane / h(v)))));
+    strictly_convex_quad(src, out)
+}
+
+/// Whether the quad in `out` is strictly convex (every corner's twice-area above the sliver
+/// bound), turned counter-clockwise first.
+fn strictly_convex_quad(src: &Source, out: &mut [P2]) -> bool {
     if clip2d::twice_area(out) < 0.0 {
         out.reverse();
     }
@@ -835,6 +841,11 @@ fn shadow(
         }
         out.extend(part.iter().map(|&q| project(q)));
     }
+    counter_clockwise(src, out)
+}
+
+/// Whether the projected polygon in `out` is more than a sliver, turned counter-clockwise.
+fn counter_clockwise(src: &Source, out: &mut [P2]) -> bool {
     let a = clip2d::twice_area(out);
     if a.abs() <= src.min_area {
         return false;
@@ -1197,7 +1208,7 @@ mod tests {
     use crate::geometry::bvh::Triangle;
 
     /// The unit panel (1 cd/m², one-sided, facing down) 2 m above the origin.
-    fn unit_panel() -> PolygonLight {
+    pub(super) fn unit_panel() -> PolygonLight {
         PolygonLight::rectangle(
             DVec3::new(0.0, 0.0, 2.0),
             DVec3::new(0.0, 1.0, 0.0),

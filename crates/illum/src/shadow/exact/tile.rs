@@ -11,7 +11,7 @@
 //! boxes, so the value is the receiver-by-receiver one up to rounding. A receiver whose
 //! boundary is degenerate goes the general way.
 
-use super::{lit_by_edges, Source, Work, WORK};
+use super::{counter_clockwise, lit_by_edges, strictly_convex_quad, Source, Work, WORK};
 use crate::geometry::bvh::Triangle;
 use crate::light::PolygonLight;
 use crate::shadow::clip2d::{self, P2};
@@ -221,14 +221,7 @@ impl Receiver {
 fn polygon(src: &Source, v: &[P2], out: &mut Vec<P2>) -> bool {
     out.clear();
     out.extend_from_slice(v);
-    let a = clip2d::twice_area(out);
-    if a.abs() <= src.min_area {
-        return false;
-    }
-    if a < 0.0 {
-        out.reverse();
-    }
-    true
+    counter_clockwise(src, out)
 }
 
 /// The projected quad `v` into `out`, counter-clockwise, when it is strictly convex (every
@@ -237,13 +230,7 @@ fn polygon(src: &Source, v: &[P2], out: &mut Vec<P2>) -> bool {
 fn convex_quad(src: &Source, v: &[P2; 4], out: &mut Vec<P2>) -> bool {
     out.clear();
     out.extend_from_slice(v);
-    if clip2d::twice_area(out) < 0.0 {
-        out.reverse();
-    }
-    (0..4).all(|k| {
-        let (a, b, c) = (out[k], out[(k + 1) % 4], out[(k + 2) % 4]);
-        (b[0] - a[0]) * (c[1] - b[1]) - (b[1] - a[1]) * (c[0] - b[0]) > src.min_area
-    })
+    strictly_convex_quad(src, out)
 }
 
 impl Shape {
@@ -478,16 +465,7 @@ mod tests {
     /// a receiver's horizon.
     #[test]
     fn tiles_near_occluders_or_the_horizon_are_not_plain() {
-        let light = PolygonLight::rectangle(
-            DVec3::new(0.0, 0.0, 2.0),
-            DVec3::new(0.0, 1.0, 0.0),
-            DVec3::new(1.0, 0.0, 0.0),
-            crate::light::AreaEmission {
-                luminance: 1.0,
-                two_sided: false,
-            },
-        )
-        .unwrap();
+        let light = super::super::tests::unit_panel();
         let src = Source::new(light.polygon(), light.triangles());
         let row: Vec<DVec3> = (0..TILE)
             .map(|i| DVec3::new(0.2 + 0.02 * i as f64, 0.5, 0.0))

@@ -341,7 +341,7 @@ fn clip_to(svg: &mut Svg, id: &str, l: &Layout) {
 /// outline on the white margin (a wall along the grid's border) shows too.
 const OUTLINE_EDGE: &str = "#333333";
 
-/// Surface outlines in (u, v), drawn in `colour` (on a dark edge when it is white), the
+/// Surface outlines in (u, v), drawn in `colour` (on an `edge` colour beneath, if any), the
 /// field's rooms and tasks, the light
 /// markers (in [`LIGHT_COLOUR`]) and the tasks' names where they collide with none of
 /// these; returns what is drawn, for the labels drawn after (the isolines').
@@ -351,7 +351,7 @@ fn overlay(
     markers: &[PlanMarker],
     outlines: &[Vec<(f64, f64)>],
     l: &Layout,
-    (id, colour): (&str, &str),
+    (id, colour, edge): (&str, &str, Option<&str>),
 ) -> Placer {
     let (x, y) = (|u| l.x(u), |v| l.y(v));
     let mut placer = Placer::new(Rect {
@@ -362,8 +362,8 @@ fn overlay(
     });
     for o in outlines {
         let pts: Vec<(f64, f64)> = o.iter().map(|&(u, v)| (x(u), y(v))).collect();
-        if colour == "#ffffff" {
-            svg.polygon(&pts, "none", Some(OUTLINE_EDGE), 3.0);
+        if edge.is_some() {
+            svg.polygon(&pts, "none", edge, 3.0);
         }
         svg.polygon(&pts, "none", Some(colour), 1.2);
         placer.line(&pts, true);
@@ -600,7 +600,7 @@ pub fn isolux_svg(
             }
         }
     }
-    let placer = overlay(&mut svg, f, markers, outlines, &l, ("plan", "#555"));
+    let placer = overlay(&mut svg, f, markers, outlines, &l, ("plan", "#555", None));
     isoline_labels(&mut svg, f, &l, labels, &placer);
     svg.raw("</g>");
     svg.rect(l.left, l.top, l.plot_w, l.plot_h, "none", Some("#333"), 1.2);
@@ -866,7 +866,7 @@ fn false_colour_with(
         markers,
         outlines,
         &l,
-        ("false-colour", "#ffffff"),
+        ("false-colour", "#ffffff", Some(OUTLINE_EDGE)),
     );
     svg.raw("</g>");
     svg.rect(l.left, l.top, l.plot_w, l.plot_h, "none", Some("#333"), 1.0);

@@ -1034,6 +1034,41 @@ impl SunSquare {
         Some(proj)
     }
 
+    /// The pyramid from the receiver (normal `n`) over the square set `dist` along the axis.
+    fn pyramid_at(&self, n: DVec3, dist: f64) -> Vec<(DVec3, f64)> {
+        let base: Vec<DVec3> = self
+            .square
+            .iter()
+            .map(|q| self.p + (self.axis + self.u * q[0] + self.v * q[1]) * dist)
+            .collect();
+        pyramid(self.p, n, &base)
+    }
+
+    /// The shadows of the triangles that meet `planes` (exact clipping after the BVH's box
+    /// test), or `Err` with the first whose shadow holds the whole square ([`holds`]): the
+    /// triangles after it are not projected.
+    fn shadows_in(
+        &self,
+        occ: &Occluders,
+        planes: &[(DVec3, f64)],
+    ) -> Result<Vec<Vec<P2>>, Triangle> {
+        let mut shadows: Vec<Vec<P2>> = Vec::new();
+        let mut holder = None;
+        occ.bvh.for_each_in(planes, |_, t| {
+            if holder.is_some() || !meets(planes, t) {
+                return;
+            }
+            let Some(proj) = self.shadow(t) else {
+                return;
+            };
+            if holds(&proj, &self.square, self.min_area) {
+                holder = Some(*t);
+            }
+            shadows.push(proj);
+        });
+        holder.map_or(Ok(shadows), Err)
+    }
+
     /// Whether `t` meets the pyramid `planes` over the square and its shadow holds the whole
     /// square ([`holds`]).
     fn held_by(&self, planes: &[(DVec3, f64)], t: &Triangle) -> bool {
@@ -1072,34 +1107,18 @@ pub(super) fn sun_cover(occ: &Occluders, p: DVec3, n: DVec3, axis: DVec3, half_r
     // A base beyond every triangle: farther than the far corner of the bounds.
     let far = (b.min - p).abs().max((b.max - p).abs()).length() * 2.0 + 1.0;
     let sq = SunSquare::new(occ, p, axis, half_rad);
-    let base: Vec<DVec3> = sq
-        .square
-        .iter()
-        .map(|q| p + (axis + sq.u * q[0] + sq.v * q[1]) * far)
-        .collect();
-    let planes = pyramid(p, n, &base);
+    let planes = sq.pyramid_at(n, far);
     let last = LAST_HOLDER.get().filter(|(g, _)| *g == occ.generation);
     if last.is_some_and(|(_, t)| sq.held_by(&planes, &t)) {
         return Cover::Hidden;
     }
-    let mut shadows: Vec<Vec<P2>> = Vec::new();
-    let mut holder = None;
-    occ.bvh.for_each_in(&planes, |_, t| {
-        if holder.is_some() || !meets(&planes, t) {
-            return;
+    let shadows = match sq.shadows_in(occ, &planes) {
+        Ok(shadows) => shadows,
+        Err(t) => {
+            LAST_HOLDER.set(Some((occ.generation, t)));
+            return Cover::Hidden;
         }
-        let Some(proj) = sq.shadow(t) else {
-            return;
-        };
-        if holds(&proj, &sq.square, sq.min_area) {
-            holder = Some(*t);
-        }
-        shadows.push(proj);
-    });
-    if let Some(t) = holder {
-        LAST_HOLDER.set(Some((occ.generation, t)));
-        return Cover::Hidden;
-    }
+    };
     if shadows.is_empty() {
         return Cover::Clear;
     }
@@ -1136,26 +1155,15 @@ pub(super) fn ball_hidden(occ: &Occluders, p: DVec3, n: DVec3, c: DVec3, r: f64)
     let axis = to / d;
     let mut sq = SunSquare::new(occ, p, axis, (r / d).asin());
     sq.far = d - r;
-    let base: Vec<DVec3> = sq
-        .square
-        .iter()
-        .map(|q| p + (axis + sq.u * q[0] + sq.v * q[1]) * sq.far)
-        .collect();
-    let planes = pyramid(p, n, &base);
-    let mut shadows: Vec<Vec<P2>> = Vec::new();
-    let mut held = false;
-    occ.bvh.for_each_in(&planes, |_, t| {
-        if held || !meets(&planes, t) {
-            return;
+    let planes = sq.pyramid_at(n, sq.far);
+    match sq.shadows_in(occ, &planes) {
+        Err(_) => true,
+        Ok(shadows) => {
+            !shadows.is_empty()
+                && cut_separated(vec![sq.square.clone()], &shadows, sq.min_area, 256)
+                    .is_some_and(|rest| rest.is_empty())
         }
-        if let Some(proj) = sq.shadow(t) {
-            held = holds(&proj, &sq.square, sq.min_area);
-            shadows.push(proj);
-        }
-    });
-    held || (!shadows.is_empty()
-        && cut_separated(vec![sq.square.clone()], &shadows, sq.min_area, 256)
-            .is_some_and(|rest| rest.is_empty()))
+    }
 }
 
 /// Whether every corner of `square` lies inside the convex counter-clockwise polygon `q`,

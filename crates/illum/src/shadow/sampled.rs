@@ -229,8 +229,9 @@ pub(super) fn illuminance(
         // No visible sample says little about a small visible part: the error reported is
         // then the resolution of the samples, E₀/N, not 0 (the 95 % upper bound of the
         // visible fraction is 3/N, the "rule of three").
-        let done = error_ok(unoccluded * se, value, opt.tolerance) || (value == 0.0 && se == 0.0);
-        if value == 0.0 && se == 0.0 && hidden(occ, light, p, n) {
+        let unseen = value == 0.0 && se == 0.0;
+        let done = error_ok(unoccluded * se, value, opt.tolerance) || unseen;
+        if unseen && hidden(occ, light, p, n) {
             // Shown wholly hidden (exact): not the samples' resolution.
             return Evaluation {
                 value: 0.0,
@@ -259,8 +260,9 @@ mod tests {
     use crate::geometry::bvh::Triangle;
     use crate::light::SphereLight;
 
-    /// A sphere above a ceiling, seen by no sample from below: exact 0 (no E₀/N error),
-    /// in the 64 samples it took; beside a hole in the ceiling its value is sampled as before.
+    /// A sphere above a ceiling, seen by no sample from below: exact 0 (no E₀/N error), also
+    /// beside a slit off its cone; through a slit too thin for the samples it is not shown
+    /// hidden (E₀/N); a floor the receiver lies on is no candidate.
     #[test]
     fn a_wholly_hidden_sphere_is_exact() {
         let light = SphereLight {

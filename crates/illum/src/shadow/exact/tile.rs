@@ -98,11 +98,10 @@ impl PlainTile {
         // slab between every receiver and the source's plane, clipped away whole by the
         // general path (nothing cast).
         shapes.retain(|s| !outside_slab(&s.v[..s.len], corners, &sides, ms));
-        if !shapes.iter().all(|s| {
-            s.v[..s.len]
-                .iter()
-                .all(|&q| between(q, corners, &sides, ms))
-        }) {
+        if !shapes
+            .iter()
+            .all(|s| between(&s.v[..s.len], corners, &sides, ms))
+        {
             return None;
         }
         for s in &mut shapes {
@@ -134,11 +133,11 @@ impl PlainTile {
         p: DVec3,
         n: DVec3,
     ) -> Option<f64> {
-        let side = (p - src.o).dot(src.poly.normal());
+        let d = p - src.o;
+        let side = d.dot(src.poly.normal());
         if !(light.emission.two_sided || side > 0.0) {
             return Some(0.0);
         }
-        let d = p - src.o;
         let at = Receiver {
             x: d.dot(src.frame.x),
             y: d.dot(src.frame.y),
@@ -328,13 +327,27 @@ fn extent(verts: &[DVec3], corners: &[DVec3]) -> f64 {
         .fold(0.0, f64::max)
 }
 
-/// Whether `q` lies, seen from every corner (`sides` its distances to the source's plane),
-/// beyond 1 % of the way to the source's plane and short of it by more than the general
-/// path's far bound: both affine in the receiver, so at every receiver in the box.
-fn between(q: DVec3, corners: &[DVec3], sides: &[f64], ms: DVec3) -> bool {
-    corners.iter().zip(sides).all(|(&c, &side)| {
-        let h_plane = side.abs();
-        let h = (q - c).dot(ms);
+/// Whether `f(h, h_plane)` holds for every vertex of `vs` seen from every corner: h the
+/// vertex's height above the corner towards the source (along `ms`), h_plane the corner's
+/// distance from the source's plane (`sides`), m. Both are affine in the receiver, so a
+/// condition linear in them that holds at the corners holds at every receiver in the box.
+fn at_every_corner(
+    vs: &[DVec3],
+    corners: &[DVec3],
+    sides: &[f64],
+    ms: DVec3,
+    f: impl Fn(f64, f64) -> bool,
+) -> bool {
+    corners
+        .iter()
+        .zip(sides)
+        .all(|(&c, &side)| vs.iter().all(|&q| f((q - c).dot(ms), side.abs())))
+}
+
+/// Whether the vertices `vs` lie, seen from every corner, beyond 1 % of the way to the
+/// source's plane and short of it by more than the general path's far bound.
+fn between(vs: &[DVec3], corners: &[DVec3], sides: &[f64], ms: DVec3) -> bool {
+    at_every_corner(vs, corners, sides, ms, |h, h_plane| {
         let slack = MARGIN * h_plane;
         h > 0.01 * h_plane + slack && h < h_plane * (1.0 - 1e-12) - slack
     })
@@ -345,14 +358,8 @@ fn between(q: DVec3, corners: &[DVec3], sides: &[f64], ms: DVec3) -> bool {
 /// (short of the plane by 10⁻¹², here by 10⁻¹³ of the way): that path then clips the shape
 /// away whole at every receiver in the box (affine again), and it casts nothing.
 fn outside_slab(vs: &[DVec3], corners: &[DVec3], sides: &[f64], ms: DVec3) -> bool {
-    let at_all = |f: &dyn Fn(f64, f64) -> bool| {
-        corners
-            .iter()
-            .zip(sides)
-            .all(|(&c, &side)| vs.iter().all(|&q| f((q - c).dot(ms), side.abs())))
-    };
-    at_all(&|h, h_plane| h <= 0.5e-9 * h_plane)
-        || at_all(&|h, h_plane| h >= h_plane * (1.0 - 1e-13))
+    let all = |f: fn(f64, f64) -> bool| at_every_corner(vs, corners, sides, ms, f);
+    all(|h, h_plane| h <= 0.5e-9 * h_plane) || all(|h, h_plane| h >= h_plane * (1.0 - 1e-13))
 }
 
 /// Whether triangle `t`'s plane stays farther than ε from every receiver in the box (all its
